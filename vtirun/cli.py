@@ -5,6 +5,7 @@ Exit codes: 0 success, 1 a run failed numerically, 2 bad input (scenario or file
 
 from __future__ import annotations
 
+import functools
 import sys
 from enum import Enum
 from pathlib import Path
@@ -14,7 +15,32 @@ import typer
 
 from vtirun import __version__
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, help="Railway vehicle-track interaction studies.")
+def _mapped(func):
+    """The package's two error kinds mapped to their exit codes in one place: an
+    InputError exits 2 and a NumericalFailure exits 1, each with its message only."""
+
+    @functools.wraps(func)
+    def command(*args, **kwargs):
+        from vtirun.errors import InputError, NumericalFailure
+
+        try:
+            return func(*args, **kwargs)
+        except (InputError, NumericalFailure) as exc:
+            typer.echo(f"error: {exc}" if isinstance(exc, NumericalFailure) else str(exc), err=True)
+            raise typer.Exit(exc.exit_code) from None
+
+    return command
+
+
+class _App(typer.Typer):
+    """Typer whose commands map the package's errors to exit codes (see :func:`_mapped`)."""
+
+    def command(self, *args, **kwargs):
+        register = super().command(*args, **kwargs)
+        return lambda func: register(_mapped(func))
+
+
+app = _App(add_completion=False, no_args_is_help=True, help="Railway vehicle-track interaction studies.")
 
 ScenarioPath = Annotated[Path, typer.Argument(help="scenario YAML file", dir_okay=False)]
 
@@ -509,7 +535,7 @@ def report(
     typer.echo(f"wrote {write_report(output, page)}")
 
 
-calibrate_app = typer.Typer(no_args_is_help=True, help="Calibrate the model against measurements.")
+calibrate_app = _App(no_args_is_help=True, help="Calibrate the model against measurements.")
 app.add_typer(calibrate_app, name="calibrate")
 
 
@@ -780,7 +806,7 @@ def bearer(
                               scale), modes_t], fmt))
 
 
-study_app = typer.Typer(no_args_is_help=True, help="Inspect study files.")
+study_app = _App(no_args_is_help=True, help="Inspect study files.")
 app.add_typer(study_app, name="study")
 
 
@@ -807,7 +833,7 @@ def study_info(
     typer.echo(_render([Table(f"{study_file}: {len(t.ids)} cases, {n_ok} ok", cols, {"run_time": "s"}, {})], fmt))
 
 
-table_app = typer.Typer(no_args_is_help=True, help="Tables of a run or a study.")
+table_app = _App(no_args_is_help=True, help="Tables of a run or a study.")
 app.add_typer(table_app, name="table")
 
 

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import pydantic
+from vtirun.errors import InputError
 
 if TYPE_CHECKING:
     from vtirun.config.yamlsource import YamlSource
@@ -63,7 +64,7 @@ class Problem:
         return f"{where}: {format_path(self.path)}: {self.message}"
 
 
-class ScenarioError(Exception):
+class ScenarioError(InputError):
     """A scenario that cannot be used, with every :class:`Problem` found in it."""
 
     def __init__(self, problems: Iterable[Problem]) -> None:

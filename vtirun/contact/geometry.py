@@ -89,6 +89,7 @@ from vtirun.profiles.polyline import STRAIGHT_CURVATURE, Profile
 from vtirun.profiles.track import TrackLayout, place_wheels
 
 from scipy.optimize import minimize_scalar
+from vtirun.errors import InputError
 
 try:  # scipy >= 1.15: one vectorised bracketed minimisation for all positions
     from scipy.optimize.elementwise import find_minimum
@@ -111,7 +112,7 @@ _X_TOL = 1e-10
 INVALID = ("raise", "nan")
 
 
-class ContactGeometryError(ValueError):
+class ContactGeometryError(InputError, ValueError):
     """No valid contact on one wheel; ``side`` ("left"/"right") and ``y``
     (the wheelset's lateral displacement [m]) say where."""
 

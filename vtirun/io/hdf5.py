@@ -54,6 +54,7 @@ import numpy as np
 
 from vtirun import __version__
 from vtirun.result import UNITS, Result, RunSummary
+from vtirun.errors import InputError
 
 FORMAT = "vtirun-run/1"
 WHEELS = {"x": "wheel_x", "contact_force": "contact_force", "contact_force_filtered": "contact_force_filtered",
@@ -151,7 +152,7 @@ def atomic_write(path: str | os.PathLike, fill) -> Path:
     return path
 
 
-class RunFileError(ValueError):
+class RunFileError(InputError, ValueError):
     """The file is not a readable vtirun run file."""
 
 

@@ -38,6 +38,7 @@ import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from vtirun.profiles import geometry
+from vtirun.errors import InputError
 
 KINDS = ("wheel", "rail")
 
@@ -48,7 +49,7 @@ MIN_POINTS = 4
 STRAIGHT_CURVATURE = 1e-6
 
 
-class ProfileError(ValueError):
+class ProfileError(InputError, ValueError):
     """A profile that cannot be used. From a file the message reads
     ``FILE:LINE: problem`` (or ``FILE: problem``), like vtirun's scenario errors;
     ``path`` and ``line`` keep the location."""

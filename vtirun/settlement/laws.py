@@ -44,6 +44,7 @@ from types import MappingProxyType
 from typing import Any, Callable, Mapping
 
 import numpy as np
+from vtirun.errors import InputError
 
 __all__ = [
     "LAWS",
@@ -623,7 +624,7 @@ _SIGN_TESTS: Mapping[str, Callable[[float], bool]] = MappingProxyType({
 })
 
 
-class UnknownLawError(KeyError):
+class UnknownLawError(InputError, KeyError):
     """An unknown settlement-law name; the message lists the known ones."""
 
     def __str__(self) -> str:

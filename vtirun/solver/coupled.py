@@ -15,6 +15,7 @@ from vtirun.model.track import PHI, Z, TrackModel
 from vtirun.model.vehicle import VehicleModel
 from vtirun.solver import banded, contact3d, kernel, static, supports
 from vtirun.solver.newmark import Newmark
+from vtirun.errors import NumericalFailure
 
 
 @dataclass(frozen=True)
@@ -112,7 +113,7 @@ ENVELOPES = ("max_displacement", "max_velocity", "max_acceleration", "max_ballas
              "max_ballast_energy", "dissipated_energy", "max_ballast_power")
 
 
-class ContactLost(RuntimeError):
+class ContactLost(NumericalFailure):
     """A wheelset of a 3-D run found no rail surface under it (e.g. it left the table's range)."""
 
 

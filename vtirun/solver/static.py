@@ -14,6 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from vtirun.errors import NumericalFailure
 
 
 @dataclass(frozen=True)
@@ -25,7 +26,7 @@ class StaticState:
     force: np.ndarray
 
 
-class ContactFailure(RuntimeError):
+class ContactFailure(NumericalFailure):
     """The static contact problem has no solution (e.g. a wheel cannot reach the rail)."""
 
 
