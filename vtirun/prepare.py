@@ -381,7 +381,7 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
                 ("solver", "distance" if sv.distance is not None else "duration"))
 
     try:
-        nmk = Newmark(sv.time_step, sv.gamma, sv.beta)
+        nmk = Newmark(sv.time_step, sv.gamma, sv.beta, sv.allow_conditionally_stable)
     except ValueError as exc:
         check.add(("solver", "beta"), str(exc))
     if sc.vehicle is not None:

@@ -449,8 +449,14 @@ class Solver(Strict):
     time_step: Q("s", gt=0) = 2e-5
     distance: Q("m", gt=0, description="distance the vehicle travels") | None = None
     duration: Q("s", gt=0, description="simulated time, instead of a distance") | None = None
-    gamma: float = Field(0.5, ge=0.5, description="Newmark gamma (the thesis's alpha)")
-    beta: float = Field(0.25, gt=0, description="Newmark beta")
+    gamma: float = Field(0.5, ge=0, le=1, description="Newmark gamma (the thesis's alpha)")
+    beta: float = Field(0.25, gt=0, le=1, description="Newmark beta")
+    allow_conditionally_stable: bool = Field(
+        False, description="accept Newmark parameters outside the unconditionally stable range "
+                           "(gamma >= 1/2, beta >= (gamma + 1/2)^2 / 4); a run that diverges then stops with exit 1")
+    lead_in: Q("m", ge=0, description="distance over which each wheel's irregularity is ramped in from zero at its "
+                                      "start; results exclude it. Default: 3 m, shortened to half the distance to "
+                                      "the wheel's first impact event or half the run; 0 turns the ramp off") | None = None
     elements_per_bay: int = Field(4, ge=1, le=32)
     tolerance: float = Field(1e-6, gt=0, lt=1e-2, description="contact force convergence, relative to the static wheel load")
     max_iterations: int = Field(50, ge=1)
@@ -459,6 +465,11 @@ class Solver(Strict):
     def _length(self):
         if (self.distance is None) == (self.duration is None):
             raise ValueError("give the distance or the duration of the run")
+        if not self.allow_conditionally_stable and (
+                self.gamma < 0.5 or self.beta < 0.25 * (self.gamma + 0.5) ** 2):
+            raise ValueError(f"Newmark gamma = {self.gamma:g}, beta = {self.beta:g} is only conditionally stable: "
+                             "use gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4, or set "
+                             "solver.allow_conditionally_stable: true")
         return self
 
 

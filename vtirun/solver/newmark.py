@@ -29,11 +29,12 @@ class Newmark:
     dt: float
     gamma: float = 0.5
     beta: float = 0.25
+    conditionally_stable_ok: bool = False  # the caller accepts a step that may diverge
 
     def __post_init__(self):
-        if self.dt <= 0:
-            raise ValueError("time step must be positive")
-        if self.gamma < 0.5 or self.beta < 0.25 * (self.gamma + 0.5) ** 2:
+        if not (self.dt > 0 and self.beta > 0):
+            raise ValueError("time step and beta must be positive")
+        if not self.conditionally_stable_ok and (self.gamma < 0.5 or self.beta < 0.25 * (self.gamma + 0.5) ** 2):
             raise ValueError(
                 f"Newmark gamma={self.gamma}, beta={self.beta} is only conditionally stable; "
                 "use gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4")
