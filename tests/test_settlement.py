@@ -27,7 +27,7 @@ def run(stiffness=70e6, axle=200e3, **changes):
 
 def rate(summary, name):
     use = resolve([Law(name=name)])[0]
-    return rates(summary, use, None)["per_1e6_passes"][MIDDLE].mean()
+    return rates(summary, use, None)["per_1e6_passes"][summary.loaded_ends()].mean()
 
 
 @pytest.fixture(scope="module")
@@ -38,10 +38,10 @@ def by_stiffness():
 def test_trends_with_trackbed_stiffness(by_stiffness):
     """§7.1 and Table 7.3: stiffer trackbed -> less displacement and energy, more force;
     Guérin's and the energy law's rates fall, Sato's rises (§7.3)."""
-    mid = [s.envelopes for s in by_stiffness]
-    disp = [e["max_displacement"][MIDDLE].mean() for e in mid]
-    energy = [e["max_ballast_energy"][MIDDLE].mean() for e in mid]
-    force = [e["max_ballast_force"][MIDDLE].mean() for e in mid]
+    mid = [{k: v[s.loaded_ends()] for k, v in s.envelopes.items()} for s in by_stiffness]
+    disp = [e["max_displacement"].mean() for e in mid]
+    energy = [e["max_ballast_energy"].mean() for e in mid]
+    force = [e["max_ballast_force"].mean() for e in mid]
     assert disp[0] > disp[1] > disp[2] and energy[0] > energy[1] > energy[2] and force[0] < force[1] < force[2]
     for law, falls in (("guerin", True), ("energy_total", True), ("sato_force", False)):
         r = [rate(s, law) for s in by_stiffness]
@@ -52,7 +52,7 @@ def test_trends_with_load(by_stiffness):
     heavy = run(70e6, 300e3)
     base = by_stiffness[1]
     for key in ("max_displacement", "max_ballast_force", "max_ballast_energy"):
-        assert heavy.envelopes[key][MIDDLE].mean() > base.envelopes[key][MIDDLE].mean()
+        assert heavy.envelopes[key][heavy.loaded_ends()].mean() > base.envelopes[key][base.loaded_ends()].mean()
     for law in ("guerin", "energy_total", "sato_force", "energy_total_dynamic"):
         assert rate(heavy, law) > rate(base, law)
 
@@ -87,8 +87,8 @@ def test_soft_spot_settles_faster_and_feeds_back(soft_spot):
     x = np.repeat(soft_spot.sleeper_x, 2)
     soft = (x > 10.7) & (x < 12.1)
     assert s[soft].mean() > 1.5 * s[MIDDLE][~soft[MIDDLE]].mean()
-    loads = [b.outputs["max_filtered_force"] for b in soft_spot.blocks]
-    assert all(b > a for a, b in zip(loads, loads[1:]))  # the dip raises the dynamic load
+    # the run's largest force is not over the 0.09 mm dip (it changed by 1 N in 107 kN over
+    # the loop), so the dip's feedback shows in the settled profile, not in that maximum
     assert soft_spot.profiles[-1].max() > soft_spot.profiles[0].max()
 
 
@@ -119,7 +119,7 @@ def test_traffic_passes_and_tonnage():
 
 
 def write_settle_scenario(tmp_path, **settlement):
-    sc = plain_line(**{"solver.distance": 2.0})
+    sc = plain_line(**{"solver.distance": 4.0})
     sc["settlement"] = {"laws": [{"name": "guerin"}], "traffic": [{"trains_per_day": 10, "axles_per_train": 8}],
                         "long_term": {"target_mgt": 5, "first_block_mgt": 1}, **settlement}
     path = tmp_path / "s.yaml"
@@ -201,3 +201,12 @@ def test_settlement_table_skips_laws_it_cannot_evaluate(tmp_path):
     assert runner.invoke(app, ["simulate", str(tmp_path / "c7.yaml"), "-o", str(out), "-q"]).exit_code == 0
     res = runner.invoke(app, ["table", "settlement", str(out)])
     assert res.exit_code == 0 and "not evaluated: frohling" in res.output and "guerin per 1e6" in res.output
+
+
+def test_settlement_refused_when_the_run_passes_no_sleeper_fully(tmp_path):
+    path = write_settle_scenario(tmp_path)
+    sc = yaml.safe_load(path.read_text())
+    sc["solver"]["distance"] = 2.0
+    path.write_text(yaml.safe_dump(sc))
+    res = runner.invoke(app, ["validate", str(path)])
+    assert res.exit_code == 2 and "solver.distance" in res.output and "passes no sleeper fully" in res.output

@@ -19,7 +19,7 @@ from vtirun.config import schema
 from vtirun.config.errors import Problem, ScenarioError, line_of
 from vtirun.config.yamlsource import YamlSource
 from vtirun.contact import hertz
-from vtirun.model import bearer, excitation, rails, track, vehicle
+from vtirun.model import bearer, excitation, rails, span, track, vehicle
 from vtirun.settlement import rates, traffic
 from vtirun.solver.coupled import Problem as RunProblem
 from vtirun.solver.newmark import Newmark
@@ -409,12 +409,52 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
                                             sc.vehicle.wheel_radius, check)
         irr = excitation.Irregularity(irr.components + tuple(events))
         lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
+    lead_in = 0.0 if sc.vehicle is None or speed <= 0 else _lead_in(sv.lead_in, start, vm, irr, distance, check)
+    if sc.settlement is not None and sc.vehicle is not None:
+        a = start + vm.wheel_x
+        margin = span.track_influence_length(tm.sections.e * tm.sections.i_vertical, tm.pad_k, tm.bed_k, tm.sleeper_x)
+        lo, hi = span.loaded_span(a, a + distance, lead_in, margin)
+        if not np.any((tm.sleeper_x >= lo) & (tm.sleeper_x <= hi)):
+            need = float(np.ptp(a)) + lead_in + 2 * margin + float(np.median(np.diff(tm.sleeper_x)))
+            check.add(("solver", "distance" if sv.distance is not None else "duration"),
+                      f"the run passes no sleeper fully, so there is nothing to settle: every wheelset must run "
+                      f"its lead-in ({lead_in:g} m) and an influence length ({margin:.2f} m) before a sleeper and "
+                      f"past it; run at least {need:.2f} m")
+    check.raise_if_any()
     problem = RunProblem(
         track=tm, vehicle=vm, speed=speed, start_x=start, n_steps=n_steps, newmark=nmk,
         irregularity=irr, k_hertz=k_hertz, tolerance=sv.tolerance,
         max_iterations=sv.max_iterations, decimation=sc.output.decimation, applied=applied,
-        applied_static=applied_static, contact3d=c3, initial_lateral=lateral0)
+        applied_static=applied_static, contact3d=c3, initial_lateral=lateral0, lead_in=lead_in,
+        conditionally_stable=sv.allow_conditionally_stable)
     return Prepared(problem, irr, wheel_load)
+
+
+#: default lead-in [m]: a few wavelengths of the wheel-on-track bounce (20-100 Hz)
+#: at line speeds, so that the ramp excites no free oscillation of its own
+LEAD_IN = 3.0
+
+
+def _lead_in(given: float | None, start: float, vm, irr: excitation.Irregularity, distance: float,
+             check: _Checker) -> float:
+    """The lead-in [m]: the given one, checked to end before every wheel's first impact
+    event and within the run, or by default LEAD_IN shortened to half of either, and
+    none where the rail is smooth over every wheel's first LEAD_IN of travel."""
+    room = distance
+    rough = False
+    for w in range(vm.n_wheels):
+        a = start + float(vm.wheel_x[w])
+        ahead = [e - a for e in irr.events(int(vm.wheel_rail[w])) if e > a]
+        if ahead:
+            room = min(room, ahead[0])
+        x = a + np.linspace(0.0, min(LEAD_IN, distance), 3001)
+        rough = rough or bool(np.any(irr(np.full(x.shape, vm.wheel_rail[w]), x) != 0.0))
+    if given is None:
+        return min(LEAD_IN, 0.5 * room) if rough else 0.0
+    if given > 0 and given >= room:
+        check.add(("solver", "lead_in"), f"{given:g} m is longer than the {room:.3f} m from the wheels' start to "
+                  "the first impact event or the end of the run; the ramp would reduce what it reaches")
+    return given
 
 
 def _contact(sc: schema.Scenario, tm, base, vm, check: _Checker) -> tuple[np.ndarray, np.ndarray]:

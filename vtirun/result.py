@@ -31,6 +31,8 @@ UNITS = {
     "max_normal_force": "N", "max_lateral_force": "N", "max_peak_pressure": "Pa", "max_t_gamma": "N",
     "max_rcf_damage": "", "max_fatigue_index": "", "max_radius_difference": "m", "min_y_rail": "m",
     "max_y_rail": "m", "max_wheelset_y": "m", "t_gamma": "N", "rcf_damage": "", "fatigue_index": "",
+    # what the summaries cover
+    "lead_in": "m", "lead_in_time": "s", "loaded_span": "m",
     **dict(zip(OUTPUTS, OUTPUT_UNITS)),
 }
 
@@ -66,6 +68,26 @@ class RunSummary:
     bearers: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
     #: 3-D contact, per wheel (n_w,): extremes over the run (see runner.contact_summary)
     contact_summary: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
+    #: distance [m] and time [s] of the lead-in over which the irregularity ramps in:
+    #: the force maxima and the envelopes start after it
+    lead_in: float = field(default=0.0, kw_only=True)
+    lead_in_time: float = field(default=0.0, kw_only=True)
+    #: (2,) [m] the sleeper ends every wheelset passed fully after its lead-in (see
+    #: vtirun.model.span); settlement and its statistics use only these
+    loaded_span: np.ndarray = field(default_factory=lambda: np.array([-np.inf, np.inf]), kw_only=True)
+
+    def loaded_ends(self) -> np.ndarray:
+        """(2 n_s,) bool: the sleeper ends inside the loaded span."""
+        x = np.repeat(self.sleeper_x, 2)
+        return (x >= self.loaded_span[0]) & (x <= self.loaded_span[1])
+
+    def span_note(self) -> str:
+        """The loaded span and the lead-in, in words, for table titles."""
+        a, b = self.loaded_span
+        span = (f"sleeper ends at x = {a:.2f} to {b:.2f} m" if a <= b else
+                "no sleeper end (the run is too short to pass any fully)")
+        lead = f"; lead-in {self.lead_in:g} m ({self.lead_in_time * 1e3:.0f} ms) excluded" if self.lead_in > 0 else ""
+        return f"loaded span: {span}{lead}"
 
     def side_names(self) -> tuple[str, str]:
         """Trackbed side name of the left and the right rail: ('cess', '6ft') or reversed."""
@@ -80,7 +102,8 @@ class RunSummary:
             "max_raw": self.max_raw, "max_filtered": self.max_filtered, "min_filtered": self.min_filtered,
         }
         units = {"static": "kN", "max_raw": "kN", "max_filtered": "kN", "min_filtered": "kN"}
-        return Table("Contact force per wheel", cols, units, {k: 1e-3 for k in units})
+        where = f" after the {self.lead_in:g} m lead-in" if self.lead_in > 0 else ""
+        return Table(f"Contact force per wheel{where}", cols, units, {k: 1e-3 for k in units})
 
     def support_table(self) -> Table:
         """The trackbed springs that can lift off or hang over a gap, with their events."""
@@ -153,11 +176,12 @@ class RunSummary:
                 "displacement": e["max_displacement"], "velocity": e["max_velocity"],
                 "acceleration": e["max_acceleration"], "ballast_force": e["max_ballast_force"],
                 "ballast_energy": e["max_ballast_energy"], "dissipated": e["dissipated_energy"],
-                "ballast_power": e["max_ballast_power"]}
+                "ballast_power": e["max_ballast_power"],
+                "loaded": np.where(self.loaded_ends(), "yes", "no").astype(object)}
         units = {"x": "m", "displacement": "mm", "velocity": "mm/s", "acceleration": "m/s^2",
                  "ballast_force": "kN", "ballast_energy": "J", "dissipated": "J", "ballast_power": "W"}
         scale = {"displacement": 1e3, "velocity": 1e3, "ballast_force": 1e-3}
-        return Table("Sleeper ends: maxima over the run", cols, units, scale)
+        return Table(f"Sleeper ends: maxima over the run ({self.span_note()})", cols, units, scale)
 
 
 @dataclass(frozen=True)
@@ -193,9 +217,12 @@ class Result(RunSummary):
     contact: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
 
     def __post_init__(self):
-        object.__setattr__(self, "max_raw", self.contact_force.max(axis=0))
-        object.__setattr__(self, "max_filtered", self.contact_force_filtered.max(axis=0))
-        object.__setattr__(self, "min_filtered", self.contact_force_filtered.min(axis=0))
+        after = self.time >= self.lead_in_time - 1e-12  # the lead-in is not the run's result
+        if not after.any():
+            after = np.ones_like(after)
+        object.__setattr__(self, "max_raw", self.contact_force[after].max(axis=0))
+        object.__setattr__(self, "max_filtered", self.contact_force_filtered[after].max(axis=0))
+        object.__setattr__(self, "min_filtered", self.contact_force_filtered[after].min(axis=0))
 
     def summary(self) -> RunSummary:
         return RunSummary(**{f.name: getattr(self, f.name) for f in fields(RunSummary)})

@@ -8,6 +8,7 @@ from typing import Callable
 import numpy as np
 
 from vtirun.config.schema import Scenario
+from vtirun.errors import NumericalFailure
 from vtirun.model import excitation
 from vtirun.model.track import Z
 from vtirun.prepare import Prepared
@@ -81,16 +82,24 @@ def settle(sc: Scenario, prep: Prepared, text: str,
                 "max_ballast_force": summary.envelopes["max_ballast_force"] + d_force,
                 "static_ballast_force": summary.envelopes["static_ballast_force"] + d_force}
         load = float(np.mean(np.bincount(summary.wheel_set, weights=summary.static_wheel_load)))
+        # only the ends every wheelset passed fully settle: the others saw part of a passage
+        keep = summary.loaded_ends()
+        if not keep.any():
+            raise NumericalFailure(f"the VTI run passes no sleeper end fully ({summary.span_note()}): lengthen "
+                                   "solver.distance so that the vehicle runs over the part of the track to settle")
+        loaded = {k: np.asarray(v)[keep] for k, v in ends.items()}
 
         def increment(n: float, dn: float) -> np.ndarray:
             # S(N + dN) - S(N) with this block's outputs: exact for laws linear in N
-            after = rates.settlement_after(driver, ends, load, n + dn)
-            return after - rates.settlement_after(driver, ends, load, n) if n > 0 else after
+            out = np.zeros(keep.size)
+            after = rates.settlement_after(driver, loaded, load, n + dn)
+            out[keep] = after - rates.settlement_after(driver, loaded, load, n) if n > 0 else after
+            return out
 
         outputs = {"max_contact_force": float(summary.max_raw.max()),
                    "max_filtered_force": float(summary.max_filtered.max()),
-                   "max_ballast_force": float(ends["max_ballast_force"].max()),
-                   "max_displacement": float(ends["max_displacement"].max())}
+                   "max_ballast_force": float(loaded["max_ballast_force"].max()),
+                   "max_displacement": float(loaded["max_displacement"].max())}
         return increment, outputs
 
     settings = loop.LoopSettings(

@@ -455,8 +455,9 @@ class Solver(Strict):
         False, description="accept Newmark parameters outside the unconditionally stable range "
                            "(gamma >= 1/2, beta >= (gamma + 1/2)^2 / 4); a run that diverges then stops with exit 1")
     lead_in: Q("m", ge=0, description="distance over which each wheel's irregularity is ramped in from zero at its "
-                                      "start; results exclude it. Default: 3 m, shortened to half the distance to "
-                                      "the wheel's first impact event or half the run; 0 turns the ramp off") | None = None
+                                      "start; results exclude it. Default: 3 m where the rail is rough within 3 m of "
+                                      "a wheel's start (else none), shortened to half the distance to the first "
+                                      "impact event or half the run; 0 turns the ramp off") | None = None
     elements_per_bay: int = Field(4, ge=1, le=32)
     tolerance: float = Field(1e-6, gt=0, lt=1e-2, description="contact force convergence, relative to the static wheel load")
     max_iterations: int = Field(50, ge=1)

@@ -91,6 +91,8 @@ def write_summary(root: h5py.Group, s: RunSummary):
     for name, arr in s.envelopes.items():
         _put(ge, name, _pairs(arr), UNITS[name])
     _put(g, "pad_force_max", _pairs(s.pad_force_max), "N")
+    for name in ("lead_in", "lead_in_time", "loaded_span"):
+        _put(g, name, getattr(s, name), UNITS[name])
     for group, data in (("supports", s.supports), ("bearers", s.bearers), ("contact", s.contact_summary)):
         if data is not None:
             gg = g.create_group(group)
@@ -185,7 +187,8 @@ def read_summary(root: h5py.Group) -> RunSummary:
         pad_force_max=_flat(s["pad_force_max"][()]),
         supports={k: v[()] for k, v in s["supports"].items()} if "supports" in s else None,
         bearers={k: v[()] for k, v in s["bearers"].items()} if "bearers" in s else None,
-        contact_summary={k: v[()] for k, v in s["contact"].items()} if "contact" in s else None, **kw)
+        contact_summary={k: v[()] for k, v in s["contact"].items()} if "contact" in s else None,
+        **{k: s[k][()] for k in ("lead_in", "lead_in_time", "loaded_span") if k in s}, **kw)
 
 
 def read(path: str | os.PathLike) -> Result:
@@ -200,6 +203,7 @@ def read(path: str | os.PathLike) -> Result:
             sleeper_x=s.sleeper_x, impact_wheel=s.impact_wheel, impact_x=s.impact_x, p1=s.p1, t_p1=s.t_p1,
             p2=s.p2, t_p2=s.t_p2, envelopes=s.envelopes, pad_force_max=s.pad_force_max,
             supports=s.supports, bearers=s.bearers, contact_summary=s.contact_summary,
+            lead_in=s.lead_in, lead_in_time=s.lead_in_time, loaded_span=s.loaded_span,
             contact={k: v[()] for k, v in f["wheels/contact"].items()} if "wheels/contact" in f else None,
             time_hist=f["histories/time"][()], iterations=f["diagnostics/iterations"][()],
             timing=dict(f["diagnostics"].attrs), **kw)

@@ -15,10 +15,17 @@ DEFAULT_LAWS = ("guerin", "sato_force", "frohling", "energy_total", "energy_tota
 PER_MILLION = 1e6
 
 
+#: a static ballast force below this share of the largest one is no denominator: it
+#: belongs to an end the static load hardly reaches, and the ratio there is noise
+SMALL_STATIC = 0.05
+
+
 def _ratio(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a / b, NaN where b is zero (a load without a static part)."""
+    """a / b, NaN where b is not a clear positive share of its largest value (a load
+    without a static part, an end beyond the static load's reach)."""
+    big = b > SMALL_STATIC * np.max(b, initial=0.0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(b > 0, a / np.where(b > 0, b, 1.0), np.nan)
+        return np.where(big & (b > 0), a / np.where(big & (b > 0), b, 1.0), np.nan)
 
 
 def axle_load(s: RunSummary) -> float:
@@ -27,13 +34,29 @@ def axle_load(s: RunSummary) -> float:
 
 
 def rates(s: RunSummary, use: LawUse, traffic: Traffic | None) -> dict[str, np.ndarray]:
-    """Settlement of a fresh track per sleeper end [m]: over the first 100 days and the
-    first MGT of ``traffic``, or over the first million passes when no traffic is given."""
-    e, p = s.envelopes, axle_load(s)
-    if traffic is None:
-        return {"per_1e6_passes": settlement_after(use, e, p, PER_MILLION)}
-    return {"per_100_days": settlement_after(use, e, p, traffic.passes(days=100)),
-            "per_mgt": settlement_after(use, e, p, traffic.passes(mgt=1))}
+    """Settlement of a fresh track per sleeper end (2 n_s,) [m]: over the first 100 days
+    and the first MGT of ``traffic``, or over the first million passes when no traffic
+    is given. Only the ends of the loaded span are evaluated (NaN elsewhere): the
+    others saw part of a passage or none. Raises ValueError when the law cannot be
+    evaluated (e.g. a force ratio without a static load)."""
+    keep = s.loaded_ends()
+    e = {k: np.asarray(v)[keep] for k, v in s.envelopes.items()}
+    p = axle_load(s)
+    passes = ({"per_1e6_passes": PER_MILLION} if traffic is None else
+              {"per_100_days": traffic.passes(days=100), "per_mgt": traffic.passes(mgt=1)})
+    out = {}
+    for kind, n in passes.items():
+        full = np.full(keep.size, np.nan)
+        if keep.any():
+            full[keep] = settlement_after(use, e, p, n)
+        out[kind] = full
+    return out
+
+
+def _stats(v: np.ndarray) -> tuple[float, float, float]:
+    """Mean, standard deviation and maximum of the finite values (NaN when none)."""
+    v = v[np.isfinite(v)]
+    return (float(v.mean()), float(v.std()), float(v.max())) if v.size else (np.nan, np.nan, np.nan)
 
 
 def run_table(s: RunSummary, laws: list[LawUse], traffic: Traffic | None) -> Table:
@@ -42,7 +65,8 @@ def run_table(s: RunSummary, laws: list[LawUse], traffic: Traffic | None) -> Tab
     cols = {"sleeper": np.repeat(np.arange(n_s), 2), "x": np.repeat(s.sleeper_x, 2),
             "side": np.tile(np.array(s.side_names(), dtype=object), n_s),
             "k_b": e["trackbed_stiffness"], "F_b_max": e["max_ballast_force"],
-            "F_b_max/F_b_stat": _ratio(e["max_ballast_force"], e["static_ballast_force"]),
+            "F_b_max/F_b_stat": np.where(s.loaded_ends(), _ratio(e["max_ballast_force"], e["static_ballast_force"]),
+                                         np.nan),
             "E_b_max": e["max_ballast_energy"], "E_dissipated": e["dissipated_energy"],
             "P_b_max": e["max_ballast_power"]}
     units = {"x": "m", "k_b": "kN/mm", "F_b_max": "kN", "E_b_max": "J", "E_dissipated": "J", "P_b_max": "W"}
@@ -59,7 +83,8 @@ def run_table(s: RunSummary, laws: list[LawUse], traffic: Traffic | None) -> Tab
             cols[name], units[name], scale[name] = val, "mm", 1e3
     basis = (f"{traffic.passes_per_day:.0f} axle passes per day" if traffic else "no traffic given")
     note = f"; not evaluated: {'; '.join(skipped)}" if skipped else ""
-    return Table(f"Settlement of a fresh track per sleeper end ({basis}){note}", cols, units, scale)
+    return Table(f"Settlement of a fresh track per sleeper end ({basis}; {s.span_note()}, the others not "
+                 f"evaluated){note}", cols, units, scale)
 
 
 #: quantities shown for one sleeper of each case: (sleeper-end key, display unit, scale)
@@ -82,13 +107,32 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
         for name, (key, unit, k) in AT_SLEEPER.items():
             cols[name] = np.array([summaries[i].envelopes[key][ends].max() for i in ok])
             units[name], scale[name] = unit, k
+    else:
+        spans = np.array([summaries[i].loaded_span for i in ok]).reshape(-1, 2)
+        cols["span_from"], cols["span_to"] = spans[:, 0], spans[:, 1]
+        units["span_from"] = units["span_to"] = "m"
+    skipped = {}
     for use in uses:
-        vals = [rates(summaries[i], use, traffic)[kind] for i in ok]
-        stats = ({use.label: [v[ends].max() for v in vals]} if sleeper is not None else
-                 {f"{use.label} mean": [v.mean() for v in vals], f"{use.label} std": [v.std() for v in vals],
-                  f"{use.label} max": [v.max() for v in vals]})
+        vals = []
+        for i in ok:
+            try:
+                vals.append(rates(summaries[i], use, traffic)[kind])
+            except ValueError as exc:  # e.g. a force ratio without a static load
+                skipped.setdefault(use.label, str(exc))
+                vals.append(None)
+        if all(v is None for v in vals):
+            continue
+        vals = [np.full(2 * summaries[i].sleeper_x.size, np.nan) if v is None else v for i, v in zip(ok, vals)]
+        if sleeper is not None:
+            stats = {use.label: [np.nanmax(v[ends], initial=-np.inf) if np.isfinite(v[ends]).any() else np.nan
+                                 for v in vals]}
+        else:
+            st = np.array([_stats(v) for v in vals]).reshape(-1, 3)
+            stats = {f"{use.label} mean": st[:, 0], f"{use.label} std": st[:, 1], f"{use.label} max": st[:, 2]}
         for name, v in stats.items():
             cols[name], units[name], scale[name] = np.array(v), "mm", 1e3
-    where = f"at sleeper {sleeper}" if sleeper is not None else "along the panel"
-    title = f"Settlement {kind.replace('_', ' ')} {where}"
+    where = (f"at sleeper {sleeper}" if sleeper is not None else
+             "over each case's loaded span (the sleeper ends every wheelset passed fully, span_from to span_to)")
+    note = "".join(f"; {label} not evaluated: {why}" for label, why in skipped.items())
+    title = f"Settlement {kind.replace('_', ' ')} {where}{note}"
     return case_table(title, ok, pos, params, cols, units, scale, by, reduce=np.nanmean, how="mean")

@@ -359,11 +359,20 @@ def frohling(trackbed_stiffness, ballast_force, static_ballast_force, passes, *,
               "the range of the Table 3.3 constants (min "
               f"{np.min(k) / 1e6:g}, max {np.max(k) / 1e6:g} kN/mm)")
     bracket = const1 + const2 * (k / 1e6 / const3) * ratio
-    if np.any(bracket <= 0):
-        _warn("Fröhling law: the bracket const1 + const2*(K_s/const3)*(P_dyn/P_sta) is <= 0 "
-              f"at {int(np.count_nonzero(bracket <= 0))} point(s); the settlement there is "
-              "negative or undefined (stiffness above -const1*const3/const2 = "
-              f"{-const1 * const3 / const2:.4g} kN/mm at ratio 1)")
+    bad = bracket <= 0
+    if np.any(bad):
+        # say which of the two factors put it there: the stiffness or the load ratio
+        ratio_b = np.broadcast_to(ratio, bracket.shape)[bad]
+        k_b = np.broadcast_to(k, bracket.shape)[bad] / 1e6
+        worst = int(np.argmin(bracket[bad]))
+        k_limit = -const1 * const3 / const2
+        why = (f"the trackbed stiffness {k_b[worst]:.4g} kN/mm is above {k_limit:.4g} kN/mm"
+               if k_b[worst] > k_limit else
+               f"the load ratio P_dyn/P_sta = {ratio_b[worst]:.3g} at K_s = {k_b[worst]:.4g} kN/mm is above "
+               f"{k_limit / k_b[worst]:.3g} (the bracket vanishes where K_s * P_dyn/P_sta = {k_limit:.4g} kN/mm)")
+        _warn(f"Fröhling law: the bracket const1 + const2*(K_s/const3)*(P_dyn/P_sta) is <= 0 at "
+              f"{int(np.count_nonzero(bad))} point(s), so the settlement there is negative or undefined: "
+              f"at the lowest, {why}")
     with np.errstate(invalid="ignore"):
         s_mm = bracket**const4 * np.log(n)
     return s_mm * MM

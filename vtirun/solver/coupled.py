@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 import warnings
 from dataclasses import dataclass
@@ -46,6 +47,15 @@ class Problem:
     applied_static: np.ndarray | None = None  # (n_w,) static part of the applied loads [N]
     contact3d: "Contact3D | None" = None  # profile contact with lateral dynamics, or None (vertical only)
     initial_lateral: np.ndarray | None = None  # (n_ws,) wheelset lateral displacement at t = 0 [m]
+    lead_in: float = 0.0  # [m] each wheel's irregularity ramps in over this distance of its travel
+    conditionally_stable: bool = False  # the Newmark parameters may diverge (named in a failure)
+
+    @property
+    def lead_in_steps(self) -> int:
+        """Steps of the lead-in: the first step that enters the envelopes."""
+        if self.lead_in <= 0 or self.speed <= 0:
+            return 0
+        return min(int(math.ceil(self.lead_in / (self.speed * self.newmark.dt))), self.n_steps)
 
 
 @dataclass(frozen=True)
@@ -117,6 +127,26 @@ class ContactLost(NumericalFailure):
     """A wheelset of a 3-D run found no rail surface under it (e.g. it left the table's range)."""
 
 
+#: a contact force this many times the largest static wheel load is no impact but a
+#: diverged step (measured impacts reach 3-4 times, Jenkins's P1 on a severe dip ~6)
+DIVERGED = 1000.0
+
+
+class Diverged(NumericalFailure):
+    """The state of a run became NaN or infinite; the message names the time, the wheel
+    and the likely cause."""
+
+
+def lead_in_ramp(travelled: np.ndarray, length: float) -> np.ndarray:
+    """Weight (same shape) of the irregularity after ``travelled`` [m] of a wheel's
+    travel: (1 - cos)/2 from 0 to 1 over ``length`` [m], so that the wheel starts on a
+    smooth rail with no slope and meets the full irregularity without a jolt."""
+    if length <= 0:
+        return np.ones_like(travelled, dtype=float)
+    s = np.clip(np.asarray(travelled, float) / length, 0.0, 1.0)
+    return 0.5 * (1.0 - np.cos(np.pi * s))
+
+
 def _contact3d_args(c3: "Contact3D | None", tr: TrackModel, vm: VehicleModel | None, pidx, n_steps: int):
     """The kernel's 3-D contact arguments, and its contact output (n_t, n_w, N_OUT)."""
     nw, nv = (0, 0) if vm is None else (vm.n_wheels, vm.n_dof)
@@ -159,10 +189,12 @@ def _contact_vectors(track: TrackModel, rails: np.ndarray, x: np.ndarray):
     return [track.contact_vector(int(r), float(xx)) for r, xx in zip(rails, x)]
 
 
-def static_state(p: Problem, solve_k, x_ref: float, t: float = 0.0, u_const=None) -> static.StaticState:
+def static_state(p: Problem, solve_k, x_ref: float, t: float = 0.0, u_const=None,
+                 eta: np.ndarray | None = None) -> static.StaticState:
     """Static equilibrium with the vehicle reference at x_ref [m] (and, for applied
     loads, their value at time t [s]) on the linear track; u_const (ndof,) [m]: the
-    displacement of a constant load on the track, added to the state."""
+    displacement of a constant load on the track, added to the state; eta (n_w,) [m]:
+    the irregularity under the wheels, by default the (ramped) one at x_ref."""
     vm, tr = p.vehicle, p.track
     x = x_ref + vm.wheel_x
     contact = _contact_vectors(tr, vm.wheel_rail, x)
@@ -173,7 +205,9 @@ def static_state(p: Problem, solve_k, x_ref: float, t: float = 0.0, u_const=None
         return static.StaticState(solve_k(n_mat @ force) + shift, np.zeros(vm.n_dof), force)
     guess = vm.axle_loads[vm.wheel_set] / 2.0
     # a constant load on the track (from the supports' states) deflects the rail under the wheels
-    eta = p.irregularity(vm.wheel_rail, x) + np.array([np.dot(w[i >= 0], shift[i[i >= 0]]) for i, w in contact])
+    if eta is None:
+        eta = p.irregularity(vm.wheel_rail, x) * lead_in_ramp(np.full(x.shape, x_ref - p.start_x), p.lead_in)
+    eta = eta + np.array([np.dot(w[i >= 0], shift[i[i >= 0]]) for i, w in contact])
     vert = np.arange(vm.n_dof)
     if p.contact3d is not None:
         # the lateral plane is decoupled in the vehicle's matrices; its start is given
@@ -241,15 +275,15 @@ def lateral_start_load(p: Problem, s0: static.StaticState) -> np.ndarray:
     return f
 
 
-def static_state_with_springs(p: Problem, solve_k, x_ref: float, t: float,
-                              nl: supports.NonlinearSprings) -> tuple[static.StaticState, np.ndarray]:
+def static_state_with_springs(p: Problem, solve_k, x_ref: float, t: float, nl: supports.NonlinearSprings,
+                              eta: np.ndarray | None = None) -> tuple[static.StaticState, np.ndarray]:
     """:func:`static_state` with the nonlinear trackbed springs ``nl`` in consistent
     states, and their corrections r (n_j,) [N] (see :mod:`vtirun.solver.supports`)."""
     if nl.size == 0:
-        return static_state(p, solve_k, x_ref, t), np.zeros(0)
+        return static_state(p, solve_k, x_ref, t, eta=eta), np.zeros(0)
 
     def loaded(solve, u_const):
-        s = static_state(p, solve, x_ref, t, u_const)
+        s = static_state(p, solve, x_ref, t, u_const, eta)
         return s.track, s
 
     _, s, r = supports.static_active_set(p.track.stiffness, nl, loaded)
@@ -266,9 +300,14 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     s0, r0 = static_state_with_springs(p, k_fac.solve, p.start_x, 0.0, nl)
     if p.contact3d is not None:
         s0 = static.StaticState(s0.track + k_fac.solve(lateral_start_load(p, s0)), s0.vehicle, s0.force)
-    # the static deflection bowl already travels at the vehicle speed at t = 0
-    sp_, _ = static_state_with_springs(p, k_fac.solve, p.start_x + p.speed * dt, dt, nl)
-    sm_, _ = static_state_with_springs(p, k_fac.solve, p.start_x - p.speed * dt, -dt, nl)
+    _check_start(p, s0)
+    # the static deflection bowl already travels at the vehicle speed at t = 0; the
+    # wheels keep their start irregularity there, so the start velocity is the smooth
+    # bowl's: the slope of a rough rail would give each wheel a velocity that no
+    # equilibrium holds and start a free wheel-on-track oscillation
+    eta0 = _start_irregularity(p)
+    sp_, _ = static_state_with_springs(p, k_fac.solve, p.start_x + p.speed * dt, dt, nl, eta0)
+    sm_, _ = static_state_with_springs(p, k_fac.solve, p.start_x - p.speed * dt, -dt, nl, eta0)
     v_t = (sp_.track - sm_.track) / (2 * dt)
     v_v = (sp_.vehicle - sm_.vehicle) / (2 * dt)
     if p.applied is not None:
@@ -296,8 +335,8 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     nw = vm.n_wheels
     time_ = np.arange(n_steps + 1) * dt
     wheel_x = p.start_x + vm.wheel_x[None, :] + p.speed * time_[:, None]
-    eta = np.ascontiguousarray(
-        p.irregularity(np.broadcast_to(vm.wheel_rail, wheel_x.shape).ravel(), wheel_x.ravel()).reshape(wheel_x.shape))
+    eta = p.irregularity(np.broadcast_to(vm.wheel_rail, wheel_x.shape).ravel(), wheel_x.ravel()).reshape(wheel_x.shape)
+    eta = np.ascontiguousarray(eta * lead_in_ramp(p.speed * time_, p.lead_in)[:, None])
 
     given = (np.ascontiguousarray(p.applied(time_), dtype=float) if p.applied is not None
              else np.zeros((0, nw)))
@@ -311,7 +350,7 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     nl_events[:, 2] = -1
     obs_idx, obs_coef = tr.bearer_observations()
     c3_args, out_contact = _contact3d_args(p.contact3d, tr, vm, pidx, n_steps)
-    c3_status = c3_args[17]  # the kernel stops with the failing wheelset and step in it
+    status = np.zeros(3, np.int64)  # the kernel stops with (code, wheel, step) in it
     pad_idx, pad_coef = tr.pad_map()
     n_e, n_p = 2 * tr.sleeper_x.size, pad_idx.shape[0]
     n_hist = n_steps // p.decimation + 1
@@ -345,7 +384,8 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
         pidx(pad_idx), pad_coef, tr.pad_k.ravel().copy(), tr.pad_c.ravel().copy(),
         pidx(obs_idx), obs_coef,
         *c3_args,
-        int(p.decimation),
+        int(p.decimation), p.lead_in_steps,
+        np.inf if p.applied is not None else DIVERGED * float(np.max(s0.force)), status,
         out_force, out_wz, out_rz, out_end_z, out_end_f, out_pad_f, env_end, env_pad, env_sup, env_obs, out_iter,
         cols, span, elem, ez_prev,
     )
@@ -354,14 +394,10 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     for start in range(0, n_steps + 1, chunk):
         stop = min(start + chunk, n_steps + 1)
         kernel.run(*args_static, start, stop)
+        if status[0] != kernel.OK:
+            raise _failure(p, status, out_force)
         if progress is not None:
             progress(stop, n_steps + 1)
-        if c3_args[0] and c3_status[0] != 0:
-            code = int(c3_status[0])
-            k, step = code // 1000000000 - 1, code % 1000000000
-            x = p.start_x + vm.wheel_x[2 * k] + p.speed * step * dt
-            raise ContactLost(f"wheelset {k} found no rail surface under it at x = {x:.3f} m (t = {step * dt:.4f} s): "
-                              "its lateral position left the contact table's range, or the profiles do not meet")
     t_loop = time.perf_counter() - t1
     stuck = 0 if p.applied is not None else int(np.count_nonzero(out_iter >= p.max_iterations))
     if stuck:
@@ -379,6 +415,44 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
         timing={"static_s": t_static, "setup_s": t_setup, "loop_s": t_loop,
                 "bandwidth": float(fac.bandwidth), "ndof": float(tr.ndof)},
     )
+
+
+def _start_irregularity(p: Problem) -> np.ndarray:
+    """The irregularity (n_w,) [m] under each wheel at t = 0 (zero with a lead-in)."""
+    vm = p.vehicle
+    x = p.start_x + vm.wheel_x
+    return p.irregularity(vm.wheel_rail, x) * lead_in_ramp(np.zeros(x.shape), p.lead_in)
+
+
+def _check_start(p: Problem, s0: static.StaticState) -> None:
+    for name, arr in (("track displacement", s0.track), ("vehicle state", s0.vehicle), ("contact force", s0.force)):
+        if not np.all(np.isfinite(arr)):
+            raise Diverged(f"the static start has a non-finite {name}: check the stiffnesses and masses "
+                           "of the scenario (a zero or infinite value makes the static system singular)")
+
+
+def _failure(p: Problem, status: np.ndarray, force: np.ndarray) -> NumericalFailure:
+    """The error for the kernel's failure status (code, wheel, step), with the likely cause."""
+    vm, dt = p.vehicle, p.newmark.dt
+    code, w, step = (int(s) for s in status)
+    t = step * dt
+    if code == kernel.CONTACT_LOST:
+        x = p.start_x + vm.wheel_x[2 * w] + p.speed * t
+        return ContactLost(f"wheelset {w} found no rail surface under it at x = {x:.3f} m (t = {t:.4f} s): "
+                           "its lateral position left the contact table's range, or the profiles do not meet")
+    wheels = [w] if w >= 0 else list(range(vm.n_wheels))
+    who = f"wheel {w}" if w >= 0 else "the track state"
+    x = p.start_x + vm.wheel_x[wheels[0]] + p.speed * t
+    earlier = force[max(step - 200, 0):step, wheels]
+    if p.conditionally_stable:
+        cause = (f"the Newmark parameters (gamma = {p.newmark.gamma:g}, beta = {p.newmark.beta:g}) are only "
+                 "conditionally stable: use gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4 or a smaller time step")
+    elif p.applied is None and earlier.size and np.any(earlier == 0.0):
+        cause = "a wheel lost contact before it (check the irregularity and the speed)"
+    else:
+        cause = f"the time step ({dt:.3g} s) may be too coarse for the stiffest part of the model"
+    return Diverged(f"the run diverged at t = {t:.5f} s (step {step}): {who} became NaN, infinite or over "
+                    f"{DIVERGED:g} times the static wheel load near x = {x:.3f} m; likely cause: {cause}")
 
 
 def free_response(track: TrackModel, newmark: Newmark, u0: np.ndarray, v0: np.ndarray, n_steps: int,
@@ -410,7 +484,7 @@ def free_response(track: TrackModel, newmark: Newmark, u0: np.ndarray, v0: np.nd
             np.zeros((0, 3), np.int64), np.zeros((0, 3)), none_f.copy(), none_f.copy(),
             np.zeros((0, 1), np.int64), np.zeros((0, 1)),
             *_contact3d_args(None, track, None, None, 0)[0],
-            n_steps + 1,
+            n_steps + 1, 0, np.inf, np.zeros(3, np.int64),
             np.zeros((n_steps + 1, 0)), np.zeros((n_steps + 1, 0)), np.zeros((n_steps + 1, 0)),
             np.zeros((1, 0)), np.zeros((1, 0)), np.zeros((1, 0)), np.zeros((7, 0)), np.zeros((1, 0)),
             np.zeros((4, 0)), np.zeros((2, 0)),

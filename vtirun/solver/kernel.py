@@ -28,6 +28,11 @@ from vtirun.solver.banded import band_solve
 from vtirun.solver.contact3d import finish_outputs, step_contact
 
 
+#: status[0] after a run: no failure, a wheelset found no rail surface (status[1] is the
+#: wheelset), or a non-finite state (status[1] the wheel whose force it reached, or -1)
+OK, CONTACT_LOST, NON_FINITE = 0, 1, 2
+
+
 @numba.njit(cache=True)
 def _history_force(m_data, c_data, indices, indptr, w1, w2, out):
     """out = M w1 + C w2, with M and C stored on one CSR pattern."""
@@ -135,6 +140,9 @@ def run(
     c3_look, c3_herm, c3_kh, c3_irr, c3_theta, c3_fv, c3_exi, c3_exv, c3_out, c3_status, c3_irr2, c3_kh2,
     c3_two, out_contact,
     decimation,
+    env_start,               # first step that enters the envelopes (the end of the lead-in)
+    force_limit,             # [N] a contact force above it has grown without bound: the run diverged
+    status,                  # (3,) int64 set on failure: (code, wheel or wheelset, step), see STATUS
     # outputs
     out_force, out_wheel_z, out_rail_z,     # (n_steps + 1, n_w)
     out_end_z, out_end_f, out_pad_f,        # (n_hist, n_e), (n_hist, n_e), (n_hist, n_p)
@@ -203,7 +211,9 @@ def run(
                          c3_look, c3_herm, c3_kh, c3_irr, c3_fv, c3_exi, c3_exv, c3_out, c3_status,
                          c3_two, c3_irr2, c3_kh2)
             if c3_status[0] != 0:
-                c3_status[0] = c3_status[0] * 1000000000 + step  # which wheelset, at which step
+                status[0] = CONTACT_LOST
+                status[1] = c3_status[0] - 1
+                status[2] = step
                 return
         if step > 0:
             # --- predictors: the known (history) part of the new state
@@ -277,6 +287,11 @@ def run(
             for j in range(nv):
                 zw += bc[w, j] * pv[j]
             delta0[w] = zw - zr - irregularity[step, w] - (c3_irr[w] if lat_on else 0.0)
+            if not np.isfinite(delta0[w]):  # a NaN gap would read as lost contact
+                status[0] = NON_FINITE
+                status[1] = w
+                status[2] = step
+                return
             for q in range(nw):
                 s = 0.0
                 for k in range(4):
@@ -412,6 +427,12 @@ def run(
         out_iter[step] = max_iter if stuck else it
         if given_force.shape[0] > 0:
             out_iter[step] = 0
+        for w in range(nw):
+            if not force[w] <= force_limit:  # also true for NaN
+                status[0] = NON_FINITE
+                status[1] = w
+                status[2] = step
+                return
 
         if step > 0:
             # --- new track and vehicle states
@@ -430,11 +451,13 @@ def run(
                 if f != 0.0:
                     for i in range(nl_span[j, 0], nl_span[j, 1]):
                         u_new[i] -= f * nl_cols[j, i]
+            check = 0.0  # any NaN or inf in the new accelerations makes the sum non-finite
             for i in range(ndof):
                 acc = a0 * (u_new[i] - u[i]) - a2 * v[i] - a3 * a[i]
                 v[i] += a6 * a[i] + a7 * acc
                 a[i] = acc
                 u[i] = u_new[i]
+                check += acc
             for i in range(nv):
                 s = pv[i]
                 for w in range(nw):
@@ -443,6 +466,12 @@ def run(
                 vv[i] += a6 * av[i] + a7 * acc
                 av[i] = acc
                 uv[i] = s
+                check += acc
+            if not np.isfinite(check):
+                status[0] = NON_FINITE
+                status[1] = -1
+                status[2] = step
+                return
 
         # --- observations
         if lat_on:
@@ -487,42 +516,47 @@ def run(
                     else:
                         nl_events[j, 0] += 1
                 contact_j[j] = touching
-            env_sup[0, i_s] = max(env_sup[0, i_s], z)
-            env_sup[1, i_s] = min(env_sup[1, i_s], z)
-            env_sup[2, i_s] = max(env_sup[2, i_s], f)
-            env_sup[3, i_s] = min(env_sup[3, i_s], f)
+            if step >= env_start:
+                env_sup[0, i_s] = max(env_sup[0, i_s], z)
+                env_sup[1, i_s] = min(env_sup[1, i_s], z)
+                env_sup[2, i_s] = max(env_sup[2, i_s], f)
+                env_sup[3, i_s] = min(env_sup[3, i_s], f)
             e = sup_end[i_s]
             e_z[e] += sup_w[i_s] * z
             e_zd[e] += sup_w[i_s] * zd
             e_zdd[e] += sup_w[i_s] * zdd
             e_f[e] += f
             e_pw[e] += fd * zd
+        enveloped = step >= env_start
         for e in range(n_e):
             z = e_z[e]
             zd = e_zd[e]
             f = e_f[e]
-            env_end[0, e] = max(env_end[0, e], z)
-            env_end[1, e] = max(env_end[1, e], abs(zd))
-            env_end[2, e] = max(env_end[2, e], abs(e_zdd[e]))
-            env_end[3, e] = max(env_end[3, e], f)
-            env_end[4, e] = max(env_end[4, e], f * z)
-            env_end[6, e] = max(env_end[6, e], f * zd)
-            if step > 0:
-                # trapezoidal rule on the damper power
-                env_end[5, e] += 0.5 * dt * (e_pw[e] + ez_prev[e])
+            if enveloped:
+                env_end[0, e] = max(env_end[0, e], z)
+                env_end[1, e] = max(env_end[1, e], abs(zd))
+                env_end[2, e] = max(env_end[2, e], abs(e_zdd[e]))
+                env_end[3, e] = max(env_end[3, e], f)
+                env_end[4, e] = max(env_end[4, e], f * z)
+                env_end[6, e] = max(env_end[6, e], f * zd)
+                if step > env_start:
+                    # trapezoidal rule on the damper power
+                    env_end[5, e] += 0.5 * dt * (e_pw[e] + ez_prev[e])
             ez_prev[e] = e_pw[e]
             if hist:
                 out_end_z[row, e] = z
                 out_end_f[row, e] = f
         for e in range(n_p):
             f = pad_k[e] * _row(pad_idx, pad_coef, e, u) + pad_c[e] * _row(pad_idx, pad_coef, e, v)
-            env_pad[0, e] = max(env_pad[0, e], f)
+            if enveloped:
+                env_pad[0, e] = max(env_pad[0, e], f)
             if hist:
                 out_pad_f[row, e] = f
         for e in range(n_o):
-            z = _row(obs_idx, obs_coef, e, u)
-            env_obs[0, e] = max(env_obs[0, e], z)
-            env_obs[1, e] = min(env_obs[1, e], z)
+            if enveloped:
+                z = _row(obs_idx, obs_coef, e, u)
+                env_obs[0, e] = max(env_obs[0, e], z)
+                env_obs[1, e] = min(env_obs[1, e], z)
         # springs back in their default state leave the Newton system
         for m in range(na):
             j = act[m]

@@ -19,6 +19,7 @@ from vtirun.config.errors import ScenarioError, from_validation_error
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource, load_yaml
 from vtirun.io import study
+from vtirun.sweep import orphans
 from vtirun.sweep.expand import Case, _get, expand, parse_path
 from vtirun.sweep.spec import Sweep
 
@@ -66,9 +67,14 @@ def _si_value(sc_si: dict, path: str) -> float:
     return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else np.nan
 
 
-def run_case(case_id: str, data: dict, base_dir: str, histories: bool) -> study.CaseRecord:
-    """Run one case in a worker; never raises for a failing case (the error is returned)."""
+def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
+             parent_pid: int | None = None) -> study.CaseRecord:
+    """Run one case in a worker; never raises for a failing case (the error is returned).
+    With ``parent_pid`` (a worker on this machine) the worker exits when that process dies."""
     from threadpoolctl import threadpool_limits
+
+    if parent_pid is not None:
+        orphans.exit_with(parent_pid)
 
     from vtirun.prepare import prepare
     from vtirun.runner import postprocess, scenario_text
@@ -154,7 +160,9 @@ def run_sweep(ls: LoadedSweep, cases: list[Case], out: str | os.PathLike, jobs: 
     if todo:
         with _backend(backend, scheduler, jobs):
             runner = Parallel(return_as="generator_unordered")
-            for rec in runner(delayed(run_case)(c.id, c.data, str(ls.base_dir), ls.sweep.histories) for c in todo):
+            parent = os.getpid() if backend == "loky" else None  # dask workers may be on other machines
+            for rec in runner(delayed(run_case)(c.id, c.data, str(ls.base_dir), ls.sweep.histories, parent)
+                              for c in todo):
                 c = meta[rec.id]
                 si = c.scenario.model_dump(mode="python")
                 rec = study.CaseRecord(**{**rec.__dict__,
