@@ -208,5 +208,6 @@ def test_settlement_refused_when_the_run_passes_no_sleeper_fully(tmp_path):
     sc = yaml.safe_load(path.read_text())
     sc["solver"]["distance"] = 2.0
     path.write_text(yaml.safe_dump(sc))
-    res = runner.invoke(app, ["validate", str(path)])
+    res = runner.invoke(app, ["settle", str(path), "-o", str(tmp_path / "settle.h5")])
     assert res.exit_code == 2 and "solver.distance" in res.output and "passes no sleeper fully" in res.output
+    assert not (tmp_path / "settle.h5").exists()

@@ -19,7 +19,7 @@ from vtirun.config import schema
 from vtirun.config.errors import Problem, ScenarioError, line_of
 from vtirun.config.yamlsource import YamlSource
 from vtirun.contact import hertz
-from vtirun.model import bearer, excitation, rails, span, track, vehicle
+from vtirun.model import bearer, excitation, rails, track, vehicle
 from vtirun.settlement import rates, traffic
 from vtirun.solver.coupled import Problem as RunProblem
 from vtirun.solver.newmark import Newmark
@@ -410,16 +410,6 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
         irr = excitation.Irregularity(irr.components + tuple(events))
         lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
     lead_in = 0.0 if sc.vehicle is None or speed <= 0 else _lead_in(sv.lead_in, start, vm, irr, distance, check)
-    if sc.settlement is not None and sc.vehicle is not None:
-        a = start + vm.wheel_x
-        margin = span.track_influence_length(tm.sections.e * tm.sections.i_vertical, tm.pad_k, tm.bed_k, tm.sleeper_x)
-        lo, hi = span.loaded_span(a, a + distance, lead_in, margin)
-        if not np.any((tm.sleeper_x >= lo) & (tm.sleeper_x <= hi)):
-            need = float(np.ptp(a)) + lead_in + 2 * margin + float(np.median(np.diff(tm.sleeper_x)))
-            check.add(("solver", "distance" if sv.distance is not None else "duration"),
-                      f"the run passes no sleeper fully, so there is nothing to settle: every wheelset must run "
-                      f"its lead-in ({lead_in:g} m) and an influence length ({margin:.2f} m) before a sleeper and "
-                      f"past it; run at least {need:.2f} m")
     check.raise_if_any()
     problem = RunProblem(
         track=tm, vehicle=vm, speed=speed, start_x=start, n_steps=n_steps, newmark=nmk,

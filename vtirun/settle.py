@@ -8,8 +8,8 @@ from typing import Callable
 import numpy as np
 
 from vtirun.config.schema import Scenario
-from vtirun.errors import NumericalFailure
-from vtirun.model import excitation
+from vtirun.errors import InputError, NumericalFailure
+from vtirun.model import excitation, span
 from vtirun.model.track import Z
 from vtirun.prepare import Prepared
 from vtirun.result import RunSummary
@@ -56,12 +56,26 @@ def settled_state(track, fac: banded.BandedCholesky, settlement: np.ndarray) -> 
     return np.where(dof >= 0, u[np.maximum(dof, 0)], 0.0), k * ((z_end * coef).sum(axis=1) - settlement)
 
 
+def check_span(p, key: str) -> None:
+    """InputError unless the run of ``p`` passes some sleeper fully: only those settle."""
+    tr = p.track
+    a = p.start_x + p.vehicle.wheel_x
+    margin = span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.pad_k, tr.bed_k, tr.sleeper_x)
+    distance = p.speed * p.n_steps * p.newmark.dt
+    if not span.in_span(tr.sleeper_x, span.loaded_span(a, a + distance, p.lead_in, margin)).any():
+        need = float(np.ptp(a)) + p.lead_in + 2 * margin + float(np.median(np.diff(tr.sleeper_x)))
+        raise InputError(f"{key}: the run passes no sleeper fully, so there is nothing to settle: every wheelset "
+                         f"must run its lead-in ({p.lead_in:g} m) and an influence length ({margin:.2f} m) before a "
+                         f"sleeper and past it; run at least {need:.2f} m")
+
+
 def settle(sc: Scenario, prep: Prepared, text: str,
            progress: Callable[[float, float], None] | None = None) -> SettleResult:
     """Run the long-term loop of the scenario's settlement block (validated by prepare)."""
     block, lt = sc.settlement, sc.settlement.long_term
     driver = rates.resolve(block.laws[:1])[0]
     p0 = prep.problem
+    check_span(p0, "solver.distance" if sc.solver.distance is not None else "solver.duration")
     axle = float(np.mean(p0.vehicle.axle_loads))
     tr_ = traffic.combine(block.traffic, axle)
     track = p0.track

@@ -26,15 +26,17 @@ def influence_length(e_i: float, support_k: float, spacing: float) -> float:
 
 
 def track_influence_length(e_i: np.ndarray, pad_k: np.ndarray, bed_k: np.ndarray, sleeper_x: np.ndarray) -> float:
-    """:func:`influence_length` of a track, on its softest rail seat (the longest
-    length): e_i (2, n_el) [N m^2]; pad_k, bed_k (n_s, 2) [N/m]; sleeper_x (n_s,) [m]."""
+    """:func:`influence_length` of a track on its typical (median) rail and rail seat:
+    e_i (2, n_el) [N m^2]; pad_k, bed_k (n_s, 2) [N/m]; sleeper_x (n_s,) [m]. The
+    median, not the extreme: one voided bearer or a crossing nose's section would
+    otherwise set the margin of the whole track."""
     with np.errstate(divide="ignore"):
         seat = 1.0 / (1.0 / pad_k + 1.0 / bed_k)
-    spacing = float(np.median(np.diff(sleeper_x))) if sleeper_x.size > 1 else 1.0
-    k = float(np.min(seat[np.isfinite(seat) & (seat > 0)], initial=np.inf))
-    if not np.isfinite(k):
+    seat = seat[np.isfinite(seat) & (seat > 0)]
+    if seat.size == 0:
         return 0.0
-    return influence_length(float(np.max(e_i)), k, spacing)
+    spacing = float(np.median(np.diff(sleeper_x))) if sleeper_x.size > 1 else 1.0
+    return influence_length(float(np.median(e_i)), float(np.median(seat)), spacing)
 
 
 def loaded_span(wheel_start: np.ndarray, wheel_end: np.ndarray, lead_in: float, margin: float) -> np.ndarray:
