@@ -7,14 +7,21 @@ import numpy as np
 from vtirun.post.table import Table
 from vtirun.result import RunSummary
 
-#: per-case metric -> (function of a RunSummary, display unit, display scale)
+def _loaded_max(s: RunSummary, key: str) -> float:
+    """Largest value of a sleeper-end envelope over the loaded span (NaN if it is empty)."""
+    v = s.envelopes[key][s.loaded_ends()]
+    return float(v.max()) if v.size else np.nan
+
+
+#: per-case metric -> (function of a RunSummary, display unit, display scale); the
+#: sleeper maxima are those of the ends every wheelset passed fully
 METRICS = {
     "P1": (lambda s: np.nanmax(s.p1, initial=np.nan) if s.p1.size else np.nan, "kN", 1e-3),
     "P2": (lambda s: np.nanmax(s.p2, initial=np.nan) if s.p2.size else np.nan, "kN", 1e-3),
     "max_force": (lambda s: s.max_raw.max(), "kN", 1e-3),
-    "max_ballast_force": (lambda s: s.envelopes["max_ballast_force"].max(), "kN", 1e-3),
-    "max_displacement": (lambda s: s.envelopes["max_displacement"].max(), "mm", 1e3),
-    "max_ballast_energy": (lambda s: s.envelopes["max_ballast_energy"].max(), "J", 1.0),
+    "max_ballast_force": (lambda s: _loaded_max(s, "max_ballast_force"), "kN", 1e-3),
+    "max_displacement": (lambda s: _loaded_max(s, "max_displacement"), "mm", 1e3),
+    "max_ballast_energy": (lambda s: _loaded_max(s, "max_ballast_energy"), "J", 1.0),
 }
 
 
@@ -54,7 +61,8 @@ def forces_table(ids: list[str], status: list[str], params: dict[str, list[str]]
     values = {m: np.array([f(summaries[i]) for i in ok], float) for m, (f, _, _) in METRICS.items()}
     units = {m: u for m, (_, u, _) in METRICS.items()}
     scale = {m: k for m, (_, _, k) in METRICS.items()}
-    return case_table(f"Peak forces per case ({len(ok)} cases)" if not by else "Peak forces", ok, pos, params,
+    title = f"Peak forces per case ({len(ok)} cases)" if not by else "Peak forces"
+    return case_table(f"{title}; sleeper maxima over each case's loaded span", ok, pos, params,
                       values, units, scale, by)
 
 

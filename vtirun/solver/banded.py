@@ -17,6 +17,8 @@ import scipy.linalg
 import scipy.sparse as sp
 from scipy.sparse.csgraph import reverse_cuthill_mckee
 
+from vtirun.errors import NumericalFailure
+
 
 @dataclass(frozen=True)
 class BandedCholesky:
@@ -66,10 +68,15 @@ def bandwidth_order(a: sp.spmatrix) -> np.ndarray:
     return rcm if bandwidth(a, rcm) < bandwidth(a, natural) else natural
 
 
+class NotPositiveDefinite(NumericalFailure, np.linalg.LinAlgError):
+    """The matrix to factorise is singular or indefinite (a floating part of the model)."""
+
+
 def factorize(a: sp.spmatrix, perm: np.ndarray | None = None) -> BandedCholesky:
     """Factorise the SPD sparse matrix ``a`` (n x n) after a bandwidth-reducing order.
 
-    Raises numpy.linalg.LinAlgError if ``a`` is not positive definite.
+    Raises NotPositiveDefinite (a numpy.linalg.LinAlgError) if ``a`` is not positive
+    definite or not finite.
     """
     a = sp.csr_matrix(a)
     if perm is None:
@@ -80,7 +87,12 @@ def factorize(a: sp.spmatrix, perm: np.ndarray | None = None) -> BandedCholesky:
     u = int(np.max(ap.col - ap.row)) if ap.nnz else 0
     ab = np.zeros((u + 1, a.shape[0]))
     ab[u + ap.row - ap.col, ap.col] = ap.data
-    cb = scipy.linalg.cholesky_banded(ab, lower=False, check_finite=True)
+    try:
+        cb = scipy.linalg.cholesky_banded(ab, lower=False, check_finite=True)
+    except (np.linalg.LinAlgError, ValueError) as exc:
+        raise NotPositiveDefinite(
+            f"the system matrix cannot be factorised ({exc}): a pad, trackbed or suspension stiffness that is "
+            "zero, tiny or negative lets part of the model float, or a value overflows") from None
     ut = np.ascontiguousarray(cb.T)
     n = ut.shape[0]
     urow = np.zeros_like(ut)

@@ -127,6 +127,10 @@ class ContactLost(NumericalFailure):
     """A wheelset of a 3-D run found no rail surface under it (e.g. it left the table's range)."""
 
 
+#: a run whose contact Newton stopped at max_iterations in more than this share of its
+#: steps fails: its forces are not the solution (a few such steps only warn)
+UNCONVERGED = 0.01
+
 #: a contact force this many times the largest static wheel load is no impact but a
 #: diverged step (measured impacts reach 3-4 times, Jenkins's P1 on a severe dip ~6)
 DIVERGED = 1000.0
@@ -295,6 +299,7 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     t0 = time.perf_counter()
     tr, vm, nmk = p.track, p.vehicle, p.newmark
     dt = nmk.dt
+    _check_matrices(p)
     k_fac = banded.factorize(tr.stiffness)
     nl = supports.nonlinear_springs(tr)
     s0, r0 = static_state_with_springs(p, k_fac.solve, p.start_x, 0.0, nl)
@@ -400,6 +405,10 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
             progress(stop, n_steps + 1)
     t_loop = time.perf_counter() - t1
     stuck = 0 if p.applied is not None else int(np.count_nonzero(out_iter >= p.max_iterations))
+    if stuck > UNCONVERGED * n_steps:
+        raise NumericalFailure(f"the contact forces did not converge to the tolerance in {stuck} of {n_steps} steps "
+                               f"(max_iterations = {p.max_iterations}, tolerance = {p.tolerance:g}): the result would "
+                               "not be the solution; raise solver.max_iterations or check the contact parameters")
     if stuck:
         warnings.warn(f"the contact forces did not converge to the tolerance in {stuck} of {n_steps} steps "
                       f"(max_iterations = {p.max_iterations})", RuntimeWarning, stacklevel=2)
@@ -422,6 +431,20 @@ def _start_irregularity(p: Problem) -> np.ndarray:
     vm = p.vehicle
     x = p.start_x + vm.wheel_x
     return p.irregularity(vm.wheel_rail, x) * lead_in_ramp(np.zeros(x.shape), p.lead_in)
+
+
+def _check_matrices(p: Problem) -> None:
+    """NumericalFailure unless the track's and the vehicle's matrices are finite (values
+    that are each in range can still overflow when the assembly multiplies them)."""
+    tr, vm = p.track, p.vehicle
+    for name, m in (("mass", tr.mass), ("damping", tr.damping), ("stiffness", tr.stiffness)):
+        if not np.all(np.isfinite(m.data)):
+            raise Diverged(f"the track's {name} matrix has non-finite entries: a product of the scenario's values "
+                           "overflows (check the stiffnesses, masses and section properties)")
+    for name, m in (("mass", vm.mass), ("damping", vm.damping), ("stiffness", vm.stiffness)):
+        if not np.all(np.isfinite(m)):
+            raise Diverged(f"the vehicle's {name} matrix has non-finite entries: a product of the scenario's values "
+                           "overflows")
 
 
 def _check_start(p: Problem, s0: static.StaticState) -> None:

@@ -38,6 +38,9 @@ class Newmark:
             raise ValueError(
                 f"Newmark gamma={self.gamma}, beta={self.beta} is only conditionally stable; "
                 "use gamma >= 1/2 and beta >= (gamma + 1/2)^2 / 4")
+        if not np.all(np.isfinite(self.constants)):
+            raise ValueError(f"Newmark beta = {self.beta:g} with a time step of {self.dt:g} s gives infinite "
+                             "integration constants (1 / (beta dt^2) overflows)")
 
     @property
     def constants(self) -> np.ndarray:
