@@ -49,9 +49,16 @@ def reference_run(p, n_steps):
     kv = nm.effective(vm.mass, vm.damping, vm.stiffness)
     fac = banded.factorize(tr.stiffness)
     dt_ = dt
-    s0 = static_state(p, fac.solve, p.start_x)
-    sp_ = static_state(p, fac.solve, p.start_x + p.speed * dt_)
-    sm_ = static_state(p, fac.solve, p.start_x - p.speed * dt_)
+    def ramp(n):  # the lead-in: each wheel's irregularity weighted (1 - cos)/2 over its first lead_in
+        s = min(p.speed * n * dt / p.lead_in, 1.0) if p.lead_in > 0 else 1.0
+        return 0.5 * (1.0 - np.cos(np.pi * s))
+
+    x0 = p.start_x + vm.wheel_x
+    eta0 = p.irregularity(vm.wheel_rail, x0) * ramp(0)
+    s0 = static_state(p, fac.solve, p.start_x, eta=eta0)
+    # the start velocity is the smooth bowl's: the wheels keep their start irregularity at +-dt
+    sp_ = static_state(p, fac.solve, p.start_x + p.speed * dt_, eta=eta0)
+    sm_ = static_state(p, fac.solve, p.start_x - p.speed * dt_, eta=eta0)
     u, uv, force = s0.track.copy(), s0.vehicle.copy(), s0.force.copy()
     v = (sp_.track - sm_.track) / (2 * dt_)
     vv = (sp_.vehicle - sm_.vehicle) / (2 * dt_)
@@ -65,7 +72,7 @@ def reference_run(p, n_steps):
             idx, wt = tr.contact_vector(int(vm.wheel_rail[w]), x[w])
             keep = idx >= 0  # constrained DOFs carry no load
             nmat[idx[keep], w] += wt[keep]
-        eta = p.irregularity(vm.wheel_rail, x)
+        eta = p.irregularity(vm.wheel_rail, x) * ramp(n)
         hist_t = tr.mass @ (a0 * u + a2 * v + a3 * a) + tr.damping @ (a1 * u + a4 * v + a5 * a)
         hist_v = vm.load + vm.mass @ (a0 * uv + a2 * vv + a3 * av) + vm.damping @ (a1 * uv + a4 * vv + a5 * av)
         for _ in range(200):
