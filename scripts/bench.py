@@ -1,4 +1,4 @@
-"""Benchmarks. `python scripts/bench.py [core|sweep|frf|3d|all]` (default core).
+"""Benchmarks. `python scripts/bench.py [core|sweep|frf|3d|tables|all]` (default core).
 
 core: the plain-line case of the core-engine issue.
 
@@ -22,6 +22,13 @@ parametric crossing of configs/parametric_crossing.yaml) with the Mark IV bogie 
 6.9, two wheelsets, 40 m at 33 m/s, dt = 2e-5 s; last line
 
     bench3d: dofs=N steps=N wall_s=X steps_per_s=X contact_us_per_step=X peak_mb=X
+
+tables: the contact-table builds and lookups the test suite used to time (timings belong
+here, not in tests): S1002 on 60E1 over +-15 mm in 0.25 mm steps, the parametric 1:9.25
+crossing's track table (147 positions, two-point), and compiled lookups at random positions
+on it; last line
+
+    bench_tables: contact_table_s=X track_table_s=X lookup_us=X
 
 contact_us_per_step is the contact search (table lookup) and the creep forces of all
 wheelsets for one step, timed in a compiled loop on the run's own arrays; wall_s
@@ -127,8 +134,8 @@ def bench_frf() -> str:
 
 def main() -> int:
     which = sys.argv[1] if len(sys.argv) > 1 else "core"
-    if which not in ("core", "sweep", "frf", "3d", "all"):
-        print("usage: bench.py [core|sweep|frf|3d|all]")
+    if which not in ("core", "sweep", "frf", "3d", "tables", "all"):
+        print("usage: bench.py [core|sweep|frf|3d|tables|all]")
         return 2
     lines = []
     if which in ("core", "all"):
@@ -139,6 +146,8 @@ def main() -> int:
         lines.append(bench_frf())
     if which in ("sweep", "all"):
         lines.append(bench_sweep())
+    if which in ("tables", "all"):
+        lines.append(bench_tables())
     for line in lines:
         print(line, flush=True)
     return 0
@@ -205,6 +214,52 @@ def contact_time(problem, steps: int = 20000) -> float:
     t0 = time.perf_counter()
     loop(steps, 6.6e-4, x0, problem.track.nodes_x, arrays)
     return (time.perf_counter() - t0) / steps
+
+
+def bench_tables() -> str:
+    import numba
+
+    from vtirun.contact.geometry import ContactSearch
+    from vtirun.contact.tables import contact_table
+    from vtirun.contact.track_table import N_FIELDS, crossing_positions, lookup_track, track_contact_table
+    from vtirun.profiles import TrackLayout, place_rails, rail_head, s1002
+    from vtirun.profiles.parametric_crossing import CrossingDesign, parametric_crossing
+
+    mm = 1e-3
+    layout = TrackLayout(gauge=1.435, back_to_back=1.360, inclination="1:40")
+    rails = place_rails(rail_head("60E1"), layout)
+    search = ContactSearch(rails.left, rails.right, s1002(), layout, nominal_radius=0.46)
+    contact_table(search, -15 * mm, 15 * mm, 0.25 * mm)  # warm-up
+    t0 = time.perf_counter()
+    contact_table(search, -15 * mm, 15 * mm, 0.25 * mm)
+    t_contact = time.perf_counter() - t0
+    upright = TrackLayout(inclination=None)
+    crossing = parametric_crossing(CrossingDesign(wing_rise=0.0), spacing=0.02)
+    x = crossing_positions(crossing, -1.0, 2.0, 0.05)
+    t0 = time.perf_counter()
+    table = track_contact_table(lambda v: crossing.rails_at(v, upright), x, s1002(), upright,
+                                -10 * mm, 10 * mm, two_point=True)
+    t_track = time.perf_counter() - t0
+
+    @numba.njit
+    def many(packed, x_tab, y0, dy, r0, xs, ys, out):
+        bad = 0
+        for n in range(xs.size):
+            bad += lookup_track(packed, x_tab, y0, dy, r0, xs[n], ys[n], 1e-3, out) != 0
+        return bad
+
+    rng = np.random.default_rng(3)
+    n = 200_000
+    xs, ys = np.sort(rng.uniform(-1.0, 2.0, n)), rng.uniform(-6 * mm, 6 * mm, n)
+    out = np.empty((N_FIELDS, 2))
+    args = (table.packed, table.x, table.y_start, table.y_step, table.nominal_radius)
+    many(*args, xs[:5], ys[:5], out)
+    t0 = time.perf_counter()
+    many(*args, xs, ys, out)
+    per_call = (time.perf_counter() - t0) / n
+    print(f"contact table {t_contact:.3f} s, track table ({x.size} positions) {t_track:.2f} s, "
+          f"lookup {per_call * 1e6:.2f} us", flush=True)
+    return f"bench_tables: contact_table_s={t_contact:.3f} track_table_s={t_track:.2f} lookup_us={per_call * 1e6:.2f}"
 
 
 def bench_3d() -> str:

@@ -28,7 +28,6 @@ root), both two-point contacts; flange contact (70 deg) from +-6.61 mm.
 from __future__ import annotations
 
 import math
-import time
 from pathlib import Path
 
 import numpy as np
@@ -536,16 +535,11 @@ def test_table_hertz_constant_is_the_per_point_one(s1002_case):
         assert table.hertz_constant[idx] == pytest.approx(ref, rel=1e-9)
 
 
-def test_contact_table_build_is_fast(builtin_case):
+def test_contact_table_grid(builtin_case):
+    # its build time is a figure of `python scripts/bench.py tables`, not a test
     *_, search, _ = builtin_case
-    contact_table(search, -15 * MM, 15 * MM, 0.25 * MM)      # warm up
-    t0 = time.perf_counter()
     table = contact_table(search, -15 * MM, 15 * MM, 0.25 * MM)
-    elapsed = time.perf_counter() - t0
     assert table.y_w.size == 121
-    # measured 0.02 s for these 121 points (0.07 s before the vectorised Hertz and
-    # the Newton refinement); loose against a busy machine
-    assert elapsed < 0.15
 
 
 def test_pchip_rail_option_agrees_on_smooth_rails(builtin_case):

@@ -16,7 +16,6 @@ References (none is a snapshot of the package's own output):
 
 from __future__ import annotations
 
-import time
 from pathlib import Path
 
 import numpy as np
@@ -228,11 +227,10 @@ def test_uk_rails_in_the_track(uk):
     assert lh.right.z == pytest.approx(plain.right.z)
 
 
-def test_uk_surface_table_is_fast(uk):
-    t0 = time.perf_counter()
+def test_uk_surface_table(uk):
+    # its build time is a figure of `python scripts/bench.py tables`, not a test
     table = uk.z_at(np.linspace(-1.0, 2.3, 3300))
     assert table.shape == (3300, len(uk.y))
-    assert time.perf_counter() - t0 < 1.0
     line = uk.top_along(0.0, np.array([-40.0, 0.5]))
     assert line == pytest.approx([uk.surface_at(-40.0).at(0.0), uk.surface_at(0.5).at(0.0)], abs=1e-15)
 

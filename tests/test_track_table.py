@@ -226,7 +226,7 @@ def test_lookup_status_codes():
     assert np.isnan(out[GAP2:]).all()
 
 
-def test_lookup_compiled_speed(designed):
+def test_lookup_compiled_in_a_loop(designed):
     _, table, _ = designed
 
     @numba.njit
@@ -237,17 +237,12 @@ def test_lookup_compiled_speed(designed):
         return bad
 
     rng = np.random.default_rng(3)
-    n = 200_000
+    n = 20_000
     xs, ys = np.sort(rng.uniform(-1.0, 2.0, n)), rng.uniform(-6 * MM, 6 * MM, n)
     out = np.empty((N_FIELDS, 2))
     args = (table.packed, table.x, table.y_start, table.y_step, table.nominal_radius)
     many(*args, xs[:5], ys[:5], out)
-    t0 = time.perf_counter()
-    assert many(*args, xs, ys, out) == 0
-    per_call = (time.perf_counter() - t0) / n
-    # measured on the UK table (150 x 121): 0.17 us with x sweeping as in a run,
-    # 0.45 us at random x; loose for CI
-    assert per_call < 3e-6
+    assert many(*args, xs, ys, out) == 0  # its time per call is a figure of `scripts/bench.py tables`
 
 
 # -- building ---------------------------------------------------------------------------------
@@ -300,11 +295,11 @@ def test_crossing_positions_uk(uk):
 
 # -- the parametric crossing (no data needed) -------------------------------------------------
 
-def test_parametric_table_builds_quickly(designed):
-    _, table, elapsed = designed
+def test_parametric_table_builds(designed):
+    # its build time is a figure of `python scripts/bench.py tables`, not a test
+    _, table, _ = designed
     assert table.packed.shape == (N_FIELDS, 2, table.x.size, 81)
     assert not np.isnan(table.packed[GAP]).any()
-    assert elapsed < 10.0           # measured 2.2 s for 147 positions
 
 
 def test_parametric_lookup_matches_the_direct_search(designed):
