@@ -7,7 +7,7 @@ from dataclasses import dataclass, field, fields
 import numpy as np
 
 from vtirun.post.table import Table
-from vtirun.solver.contact3d import OUTPUT_UNITS, OUTPUTS
+from vtirun.solver.contact_outputs import OUTPUT_UNITS, OUTPUTS
 
 #: unit of every array field, as written to HDF5
 UNITS = {

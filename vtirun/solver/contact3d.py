@@ -38,15 +38,7 @@ import numpy as np
 from vtirun.contact.creep import creep_forces_nb
 from vtirun.contact.track_table import lookup_track
 
-#: order of the per-wheel quantities in the kernel's contact output (n_t, n_w, N_OUT)
-OUTPUTS = ("normal_force", "contact_angle", "y_rail", "y_wheel", "rolling_radius", "longitudinal_force",
-           "lateral_force", "longitudinal_creepage", "lateral_creepage", "spin", "lateral_creep_force", "peak_pressure",
-           "wheelset_y", "wheelset_yaw", "gap", "semi_axis_a", "semi_axis_b", "spin_moment")
-OUTPUT_UNITS = ("N", "rad", "m", "m", "m", "N", "N", "", "", "1/m", "N", "Pa", "m", "rad", "m", "m", "m", "N*m")
-N_OUT = len(OUTPUTS)
-#: order of the table field indices the kernel is given (fi)
-FIELDS = ("gap", "angle", "radius", "y_rail", "y_wheel", "k_h", "ca", "cb", "c11", "c22", "c23", "c33",
-          "gap2", "angle2", "k_h2", "y_rail2")
+from vtirun.solver.contact_outputs import FIELDS, N_OUT, OUTPUT_UNITS, OUTPUTS  # noqa: F401  (re-exported)
 
 
 @numba.njit(cache=True)
