@@ -152,7 +152,10 @@ def test_settle_and_table_cli(tmp_path):
     header = table.output.splitlines()[0]
     assert "guerin per 100 days [mm]" in header and "F_b_max/F_b_stat" in header
     rows = table.output.strip().splitlines()[1:]
-    assert len(rows) == 80 and all(float(r.split(",")[-2]) >= 0 for r in rows)
+    values = [r.split(",")[-2] for r in rows]
+    assert len(rows) == 80 and all(float(v) >= 0 for v in values if v)
+    # the ends outside the loaded span are blank, and there are some of each
+    assert 0 < sum(1 for v in values if v) < 80
 
 
 def test_cap_holds_for_laws_not_linear_in_passes():

@@ -39,14 +39,25 @@ Layout (every dataset has a ``unit`` attribute; ``""`` for counts and indices)::
     /diagnostics/iterations (n_t,)             Newton iterations per step; attrs: timings
 
 The file is written under a temporary name in the target folder and renamed
-when complete, so a crash never leaves a partial file under the final name.
+when complete, so a crash never leaves a partial file under the final name. The
+temporary name holds the writer's host and PID (``.run.h5.<host>-<pid>.<random>.tmp``);
+every write into a folder first removes the temporaries there of processes of this
+host that no longer exist (a killed run), see :func:`remove_stale_temporaries`.
+
+Readers check the file before they use it (:func:`open_file`, :func:`kind_of` and the
+layout checks at the end of this module): a file that is not the vtirun file a
+command wants (not HDF5, empty, truncated, damaged, a foreign HDF5 file, a vtirun
+file of another kind, or one with missing or wrongly shaped datasets) raises
+:class:`RunFileError` with one message saying what the file is and what was wanted.
 """
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import os
-import tempfile
+import re
+import stat
 from pathlib import Path
 
 import h5py
@@ -54,9 +65,10 @@ import numpy as np
 
 from vtirun import __version__
 from vtirun.result import UNITS, Result, RunSummary
-from vtirun.errors import InputError
+from vtirun.errors import InputError, NumericalFailure
 
 FORMAT = "vtirun-run/1"
+STUDY_FORMAT = "vtirun-study/1"  # written by vtirun.io.study
 WHEELS = {"x": "wheel_x", "contact_force": "contact_force", "contact_force_filtered": "contact_force_filtered",
           "displacement": "wheel_z", "rail_displacement": "rail_z", "irregularity": "irregularity",
           "rail": "wheel_rail", "wheelset": "wheel_set", "static_load": "static_wheel_load"}
@@ -138,37 +150,41 @@ def write(result: Result, path: str | os.PathLike) -> Path:
 def atomic_write(path: str | os.PathLike, fill) -> Path:
     """Create an HDF5 file by ``fill(h5py.File)`` under a temporary name in the
     target folder, then rename it to ``path``: readers never see a partial file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent or ".")
-    os.close(fd)
-    try:
+    def write(tmp: str):
         with h5py.File(tmp, "w") as f:
             fill(f)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private; results are ordinary files
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
+
+    return write_atomically(path, write)
+
+
+from vtirun.io.files import remove_stale_temporaries, temporary_file, write_atomically  # noqa: E402,F401
 
 
 class RunFileError(InputError, ValueError):
-    """The file is not a readable vtirun run file."""
+    """The file is not the readable vtirun file a command wants (exit code 2); the
+    message names the file, what it is and what was wanted."""
 
 
-def open_file(path: str | os.PathLike, fmt: str) -> h5py.File:
-    """Open a vtirun HDF5 file for reading, checking its format; RunFileError otherwise."""
-    try:
-        f = h5py.File(path, "r")
-    except (OSError, FileNotFoundError) as exc:
-        raise RunFileError(f"{path}: cannot open as HDF5 ({exc})") from None
-    found = f.attrs.get("format")
-    if found != fmt:
-        f.close()
-        raise RunFileError(f"{path}: not a vtirun {fmt.split('/')[0].split('-')[1]} file (format {found!r})")
-    return f
+@contextlib.contextmanager
+def open_file(path: str | os.PathLike, fmt: str | tuple[str, ...] | None, command: str | None = None,
+              writes_elsewhere: bool = False):
+    """Open a vtirun HDF5 file for reading (``with open_file(...) as f``), checking
+    that its format is ``fmt`` (one format, a tuple of them, or None for any vtirun
+    format). Anything that goes wrong while the file is open (a damaged dataset, a
+    missing group) is turned into RunFileError naming the file; ``command`` (e.g.
+    "summary") is named in the message when the file is of another kind.
+    ``writes_elsewhere``: the body also writes another file (a copy), so an OSError
+    while every object of this one reads is that file's, and passes unchanged."""
+    with _opened(path, fmt, command, writes_elsewhere) as (f, _):
+        yield f
+
+
+def kind_of(path: str | os.PathLike, accept: tuple[str, ...] | None = None, command: str | None = None) -> str:
+    """The format of the vtirun file ``path`` (FORMAT, STUDY_FORMAT, SETTLE_FORMAT,
+    RECEPTANCE_FORMAT), if it is one of ``accept`` (None: any); RunFileError, saying
+    what the file is and what ``command`` reads, otherwise."""
+    with _opened(path, accept, command) as (_, found):
+        return found
 
 
 def _flat(a: np.ndarray) -> np.ndarray:
@@ -177,6 +193,9 @@ def _flat(a: np.ndarray) -> np.ndarray:
 
 
 def read_summary(root: h5py.Group) -> RunSummary:
+    """The summary of a run file, a settlement file or one case of a study (``root``
+    its group), after checking its layout (:func:`check_summary`)."""
+    check_summary(root)
     s = root["summary"]
     kw = {attr: s["wheels"][name][()] for name, attr in WHEEL_SUMMARY.items()}
     kw.update({attr: s["impacts"][name][()] for name, attr in IMPACTS.items()})
@@ -191,10 +210,12 @@ def read_summary(root: h5py.Group) -> RunSummary:
         **{k: s[k][()] for k in ("lead_in", "lead_in_time", "loaded_span") if k in s}, **kw)
 
 
-def read(path: str | os.PathLike) -> Result:
-    """Read a run file written by :func:`write`."""
-    with open_file(path, FORMAT) as f:
+def read(path: str | os.PathLike, command: str | None = None) -> Result:
+    """Read a run file written by :func:`write` (RunFileError if it is not one;
+    ``command`` is named in that message)."""
+    with open_file(path, FORMAT, command) as f:
         s = read_summary(f)
+        _check_run(f, s)
         kw = {attr: f["wheels"][name][()] for name, attr in WHEELS.items()}
         kw.update({attr: _flat(f["histories"][name][()]) for name, attr in HISTORIES.items()})
         return Result(
@@ -209,13 +230,9 @@ def read(path: str | os.PathLike) -> Result:
             timing=dict(f["diagnostics"].attrs), **kw)
 
 
-def read_run_summary(path: str | os.PathLike) -> RunSummary:
+def read_run_summary(path: str | os.PathLike, command: str | None = None) -> RunSummary:
     """Only the summary of a run file (or of the last block of a settlement file)."""
-    try:
-        f = open_file(path, FORMAT)
-    except RunFileError:
-        f = open_file(path, SETTLE_FORMAT)
-    with f:
+    with open_file(path, (FORMAT, SETTLE_FORMAT), command) as f:
         return read_summary(f)
 
 
@@ -262,44 +279,59 @@ def write_settle(res, scenario_yaml: str, path: str | os.PathLike) -> Path:
 VOLATILE = ("cases/run_time", "cases/traceback")
 
 
-def datasets(path: str | os.PathLike, only: list[str] | None = None) -> dict[str, np.ndarray]:
-    """Every dataset of a run or study file by its path (optionally only under the
-    groups in ``only``), without the volatile ones; for :mod:`vtirun.post.compare`."""
-    try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise RunFileError(f"{path}: cannot open as HDF5 ({exc})") from None
+def datasets(path: str | os.PathLike, only: list[str] | None = None,
+             command: str | None = None) -> dict[str, np.ndarray]:
+    """Every dataset of a vtirun file by its path (optionally only under the
+    groups in ``only``), without the volatile ones; for :mod:`vtirun.post.compare`.
+    A dataset that cannot be read raises RunFileError naming it."""
     out: dict[str, np.ndarray] = {}
-    with f:
-        if not str(f.attrs.get("format", "")).startswith("vtirun-"):
-            raise RunFileError(f"{path}: not a vtirun file")
+    with _opened(path, None, command) as (f, found):
 
         def visit(name, obj):
             if not isinstance(obj, h5py.Dataset) or name in VOLATILE:
                 return
             if only and not any(name == g or name.startswith(g.rstrip("/") + "/") for g in only):
                 return
-            data = obj[()]
-            if isinstance(data, bytes):
-                data = np.array(data.decode())
-            elif obj.dtype.kind == "O":
-                data = np.array([v.decode() if isinstance(v, bytes) else v for v in np.ravel(data)])
-            out[name] = np.asarray(data)
+            try:
+                data = obj[()]
+                if isinstance(data, bytes):
+                    data = np.array(data.decode())
+                elif obj.dtype.kind == "O":
+                    data = np.array([v.decode() if isinstance(v, bytes) else v for v in np.ravel(data)])
+                out[name] = np.asarray(data)
+            except _READ_ERRORS as exc:
+                raise RunFileError(f"{path}: a damaged vtirun {kind_name(found)} file: {name} cannot be read "
+                                   f"({_reason(exc)})") from None
 
         f.visititems(visit)
     return out
 
 
-def scenario_text(path: str | os.PathLike, case: str | None = None) -> str:
-    """The scenario YAML stored in a run file, or in one case of a study file."""
-    try:
-        f = h5py.File(path, "r")
-    except OSError as exc:
-        raise RunFileError(f"{path}: cannot open as HDF5 ({exc})") from None
-    with f:
-        ds = f["scenario"] if case is None else f["case"][case]["scenario"]
-        data = ds[()]
-        return data.decode() if isinstance(data, bytes) else str(data)
+def scenario_text(path: str | os.PathLike, case: str | None = None, command: str | None = None) -> str:
+    """The scenario YAML stored in a run or settlement file, or in one case of a study file."""
+    accept = (FORMAT, SETTLE_FORMAT) if case is None else (STUDY_FORMAT,)
+    with _opened(path, accept, command) as (f, found):
+        root = f if case is None else study_case(f, case)
+        c = Layout(root, kind_name(found))
+        data = c.dataset("scenario", (), "text")[()]
+        try:
+            return data.decode() if isinstance(data, bytes) else str(data)
+        except UnicodeDecodeError:
+            c.fail(f"{c.where('scenario')} is not UTF-8 text")
+
+
+def study_case(f: h5py.File, case: str) -> h5py.Group:
+    """The group of case ``case`` of an open study file; RunFileError naming the
+    cases there are if it has none of that id."""
+    cases = Layout(f, "study").group("case")
+    obj = cases.get(str(case)) if str(case) and "/" not in str(case) else None
+    if not isinstance(obj, h5py.Group):
+        ids = sorted(cases)
+        listed = ", ".join(ids[:8]) + (f" and {len(ids) - 8} more" if len(ids) > 8 else "")
+        raise RunFileError(f"{f.filename}: no finished case {str(case)[:40]!r} in this study"
+                           + (f"; its finished cases are {listed}" if ids else " (it has no finished case)")
+                           + f" (`vtirun study info {f.filename}`)")
+    return obj
 
 
 RECEPTANCE_FORMAT = "vtirun-receptance/1"
@@ -323,3 +355,360 @@ def write_receptance(path, freqs: np.ndarray, h: np.ndarray, kind: str, rail: st
             _put(m, name, shape, "")
             m[name].attrs["frequency"] = freq
     return atomic_write(path, fill)
+
+
+def read_receptance(path: str | os.PathLike, command: str | None = None) -> dict:
+    """A receptance file: frequency [Hz] and magnitude [m/N] (n_f,), and the
+    attributes kind, rail and x [m]."""
+    with open_file(path, RECEPTANCE_FORMAT, command) as f:
+        c = Layout(f, "receptance")
+        out = {name: c.attr(name, "text") for name in ("kind", "rail")}
+        out["x"] = c.attr("x", "number")
+        c.dataset("frequency", ("n_f",))
+        c.dataset("receptance/magnitude", ("n_f",))
+        return {**out, "frequency": f["frequency"][()], "magnitude": f["receptance/magnitude"][()]}
+
+
+# -- what a file is, and checking that it holds what a reader needs -------------------
+
+#: each vtirun file format: what it is, the command that writes it, how to read it
+_KINDS = {
+    FORMAT: ("run", "vtirun simulate", "`vtirun summary {path}`"),
+    STUDY_FORMAT: ("study", "vtirun sweep", "`vtirun table forces {path}` or `vtirun study info {path}`"),
+    SETTLE_FORMAT: ("settlement", "vtirun settle", "`vtirun table settlement {path}`"),
+    RECEPTANCE_FORMAT: ("receptance", "vtirun receptance -o", "`vtirun plot {path} receptance -o plot.png`"),
+}
+#: every vtirun file format this version reads
+FORMATS = tuple(_KINDS)
+#: what reading a damaged HDF5 file raises (h5py, numpy, decoding)
+_READ_ERRORS = (OSError, KeyError, IndexError, ValueError, TypeError, UnicodeDecodeError, RuntimeError,
+                AttributeError, OverflowError, MemoryError)
+_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def kind_name(fmt) -> str:
+    """"run", "study", "settlement" or "receptance" for a vtirun format; "vtirun" otherwise."""
+    return _KINDS[fmt][0] if isinstance(fmt, str) and fmt in _KINDS else "vtirun"
+
+
+def _wanted(accept: tuple[str, ...] | None) -> str:
+    """'run', 'run or settlement', ... (the kinds in ``accept``)."""
+    if accept is None:
+        return "vtirun"
+    names = [kind_name(f) for f in accept]
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " or " + names[-1]
+
+
+def _asks(accept, command) -> str:
+    """What the command wants: "`vtirun summary` needs a run or settlement file"."""
+    wanted = "a vtirun file" if accept is None else f"a {_wanted(accept)} file"
+    return f"`vtirun {command}` needs {wanted}" if command else f"wanted {wanted}"
+
+
+def _reason(exc: BaseException) -> str:
+    """The useful part of an h5py/numpy error message, short."""
+    text = " ".join(str(exc).split()).strip("'\"")  # one line
+    m = re.match(r"^(?:Unable to|Can't|Cannot)[^(]*\((.+)\)\s*$", text)  # h5py: "Unable to read (why)"
+    text = m[1] if m and m[1] else text
+    return (text[:160] + "...") if len(text) > 160 else text or type(exc).__name__
+
+
+def _not_hdf5(path, exc: BaseException, accept, command) -> str:
+    """Why ``path`` could not be opened as HDF5, in words."""
+    asks = _asks(accept, command)
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        return f"{path}: no such file ({asks})"
+    except (OSError, ValueError) as err:
+        return f"{path}: cannot be read ({getattr(err, 'strerror', None) or err}; {asks})"
+    if os.path.isdir(path):
+        return f"{path}: a folder, not a file ({asks})"
+    if st.st_size == 0:
+        return f"{path}: the file is empty (0 bytes), not a vtirun file ({asks})"
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(2056)
+    except OSError as err:
+        return f"{path}: cannot be read ({err.strerror or err}; {asks})"
+    if not any(head[o:o + 8] == _SIGNATURE for o in (0, 512, 1024, 2048)):
+        what = ("a zip or npz file" if head.startswith(b"PK\x03\x04") else "a PNG image" if head.startswith(b"\x89PNG")
+                else "a text file" if b"\0" not in head else "some other binary file")
+        return f"{path}: not an HDF5 file (it is {what}); {asks}"
+    m = re.search(r"stored_eof = (\d+)", str(exc))
+    if "truncated" in str(exc):
+        return (f"{path}: the HDF5 file is truncated ({st.st_size} bytes" + (f" of {m[1]}" if m else "") +
+                f"), e.g. by an interrupted copy; {asks}")
+    return f"{path}: a damaged HDF5 file that cannot be opened ({_reason(exc)}); {asks}"
+
+
+def _format_of(path, f: h5py.File, accept, command) -> str:
+    """The vtirun format of the open file ``f``, if ``accept`` (None: any) has it."""
+    found = f.attrs.get("format")
+    if isinstance(found, bytes):
+        found = found.decode("utf-8", "replace")
+    if not isinstance(found, str):
+        found = None
+    if found is not None and (found in accept if accept is not None else found.startswith("vtirun-")):
+        return found
+    asks = _asks(accept, command)
+    if found is None or not found.startswith("vtirun-"):
+        raise RunFileError(f"{path}: an HDF5 file, but not one written by vtirun (it has no vtirun `format` "
+                           f"attribute); {asks}")
+    if found not in _KINDS:
+        raise RunFileError(f"{path}: a vtirun file of format {found[:40]!r}, which vtirun {__version__} does not "
+                           f"read; {asks}")
+    kind, writer, use = _KINDS[found]
+    raise RunFileError(f"{path}: this is a vtirun {kind} file (from `{writer}`); {asks} — use "
+                       f"{use.format(path=path)}")
+
+
+@contextlib.contextmanager
+def _opened(path, accept, command, writes_elsewhere: bool = False):
+    """(the open file, its format), every read error inside turned into RunFileError."""
+    accept = (accept,) if isinstance(accept, str) else None if accept is None else tuple(accept)
+    try:
+        regular = stat.S_ISREG(os.stat(path).st_mode)
+    except (OSError, ValueError):
+        regular = True  # missing, unreadable, a NUL in the name: _not_hdf5 says which
+    if not regular:  # a folder, a device that never ends, a pipe that would block
+        raise RunFileError(f"{path}: not a regular file (a folder, a device or a pipe); {_asks(accept, command)}")
+    try:
+        f = h5py.File(path, "r")
+    except Exception as exc:  # OSError mostly; a damaged superblock can give others
+        raise RunFileError(_not_hdf5(path, exc, accept, command)) from None
+    with f:
+        with guard(path, f, "HDF5"):
+            found = _format_of(path, f, accept, command)
+        with guard(path, f, kind_name(found), writes_elsewhere):
+            yield f, found
+
+
+@contextlib.contextmanager
+def guard(path, f: h5py.File | None = None, kind: str = "vtirun", writes_elsewhere: bool = False):
+    """Turn any error of reading a damaged file (h5py, KeyError, IndexError,
+    OSError, ValueError, TypeError, UnicodeDecodeError, ...) raised inside into
+    RunFileError naming ``path`` and, if ``f`` is given, the first dataset of it
+    that cannot be read. The package's own errors pass unchanged, and so does an
+    OSError when ``writes_elsewhere`` and every object of ``f`` reads."""
+    try:
+        yield
+    except (InputError, NumericalFailure):
+        raise
+    except _READ_ERRORS as exc:
+        where = _unreadable(f) if f is not None else None
+        if writes_elsewhere and where is None and isinstance(exc, OSError):
+            raise  # every object of the file reads: an I/O error elsewhere (e.g. the disk a copy goes to is full)
+        what = ("unexpected content" if where is None else "its structure cannot be read" if where == "/"
+                else f"{where} cannot be read")
+        kind = kind if kind in ("HDF5", "vtirun") else f"vtirun {kind}"
+        raise RunFileError(f"{path}: a damaged {kind} file: {what} ({_reason(exc)})") from None
+
+
+def _unreadable(f: h5py.File) -> str | None:
+    """The first object of ``f`` that cannot be opened or read (for a message): its
+    name, "/" if the file's structure cannot be walked, None if everything reads."""
+    found = []
+    try:
+        dict(f.attrs)
+    except Exception:
+        return "/"
+
+    def visit(name):
+        try:
+            obj = f[name]
+            dict(obj.attrs)
+            if isinstance(obj, h5py.Dataset):
+                obj[()]
+        except Exception:
+            found.append(name)
+            return True
+        return None
+
+    try:
+        f.visit(visit)
+    except Exception:
+        return found[0] if found else "/"
+    return found[0] if found else None
+
+
+#: what each dimension of a layout counts (for messages), and its least size
+_DIMS = {"n_t": ("time steps", 1), "n_w": ("wheels", 1), "n_s": ("sleepers", 1), "n_i": ("impact rows", 0),
+         "n_h": ("history samples", 0), "n_sup": ("trackbed springs", 0), "n_bn": ("bearer nodes", 0),
+         "n_be": ("bearer elements", 0), "n_c": ("cases", 0), "n_f": ("frequencies", 1)}
+_DTYPES = {"num": ("fiub", "numbers"), "int": ("iu", "integers"), "text": (None, "text")}
+
+
+class Layout:
+    """The datasets and attributes a reader needs under one group (``root``) of a
+    vtirun file of kind ``kind`` ("run", "study", ...), checked one by one: each
+    must exist, be of its type (numbers, integers or text) and have its shape,
+    whose named dimensions (n_t, n_w, n_s, ...) are bound to the first size seen.
+    The first problem raises RunFileError naming the file and the dataset."""
+
+    def __init__(self, root: h5py.Group, kind: str, dims: dict[str, int] | None = None):
+        self.root, self.kind = root, kind
+        self.path = root.file.filename
+        self.prefix = root.name.strip("/")
+        self.dims = dict(dims or {})
+
+    def where(self, name: str) -> str:
+        return f"{self.prefix}/{name}" if self.prefix else name
+
+    def fail(self, problem: str):
+        raise RunFileError(f"{self.path}: not a complete vtirun {self.kind} file (damaged, or written by another "
+                           f"program): {problem}")
+
+    def group(self, name: str, optional: bool = False) -> h5py.Group | None:
+        obj = self.root.get(name)
+        if obj is None and optional:
+            return None
+        if not isinstance(obj, h5py.Group):
+            self.fail(f"no group {self.where(name)}" if obj is None else f"{self.where(name)} is not a group")
+        return obj
+
+    def dataset(self, name: str, shape: tuple, dtype: str = "num", optional: bool = False) -> h5py.Dataset | None:
+        """The dataset ``name`` after checking it; ``shape`` holds ints, dimension
+        names or None (any size)."""
+        obj = self.root.get(name)
+        if obj is None and optional:
+            return None
+        if not isinstance(obj, h5py.Dataset):
+            self.fail(f"no dataset {self.where(name)}" if obj is None else f"{self.where(name)} is a group, "
+                      "not a dataset")
+        kinds, words = _DTYPES[dtype]
+        ok = h5py.check_string_dtype(obj.dtype) is not None if kinds is None else obj.dtype.kind in kinds
+        if not ok:
+            self.fail(f"{self.where(name)} holds {obj.dtype}, expected {words}")
+        if len(obj.shape) == len(shape) and all(self._fits(d, n) for d, n in zip(shape, obj.shape)):
+            for d, n in zip(shape, obj.shape):
+                if isinstance(d, str):
+                    self.dims.setdefault(d, n)
+            for d in shape:
+                if isinstance(d, str) and self.dims[d] < _DIMS.get(d, ("", 0))[1]:
+                    self.fail(f"{self.where(name)} is empty (no {_DIMS[d][0]})")
+            return obj
+        self.fail(f"{self.where(name)} has shape {tuple(obj.shape)}, expected {self._expected(shape)}")
+
+    def members(self, name: str, shape: tuple, dtype: str = "num", required: tuple[str, ...] = (),
+                optional: bool = False) -> h5py.Group | None:
+        """A group whose every member is a dataset of ``shape`` (``required`` ones must be there)."""
+        g = self.group(name, optional)
+        if g is None:
+            return None
+        for member in sorted(set(g) | set(required)):
+            self.dataset(f"{name}/{member}", shape, dtype)
+        return g
+
+    def attr(self, name: str, kind: str | tuple[str, ...]):
+        """An attribute of ``root``: "text", "number" (finite) or one of a tuple of words."""
+        value = self.root.attrs.get(name)
+        if isinstance(value, bytes):
+            value = value.decode("utf-8", "replace")
+        if value is None:
+            self.fail(f"no attribute {name!r} on {self.where('') or '/'}")
+        if kind == "number":
+            if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                    or not np.isfinite(value):
+                self.fail(f"attribute {name!r} is {str(value)[:40]!r}, expected a number")
+            return float(value)
+        if not isinstance(value, str):
+            self.fail(f"attribute {name!r} is {str(value)[:40]!r}, expected text")
+        if isinstance(kind, tuple) and value not in kind:
+            self.fail(f"attribute {name!r} is {value[:40]!r}, expected {' or '.join(kind)}")
+        return value
+
+    def index(self, name: str, bound: int | str):
+        """The integers of dataset ``name`` (checked before) lie in 0 .. bound - 1."""
+        n = self.dims[bound] if isinstance(bound, str) else bound
+        data = np.asarray(self.root[name][()])
+        bad = data[(data < 0) | (data >= n)]
+        if bad.size:
+            self.fail(f"{self.where(name)} holds {bad.flat[0]}, expected 0 to {n - 1}")
+
+    def finite(self, name: str):
+        """The numbers of dataset ``name`` (checked before) are all finite."""
+        data = np.asarray(self.root[name][()], dtype=float)
+        bad = data[~np.isfinite(data)]
+        if bad.size:
+            self.fail(f"{self.where(name)} holds {bad.flat[0]}, expected finite numbers")
+
+    def _fits(self, d, n: int) -> bool:
+        return d is None or (d == n if isinstance(d, int) else self.dims.get(d, n) == n)
+
+    def _expected(self, shape: tuple) -> str:
+        names = ["any" if d is None else str(d) if isinstance(d, int) else _DIMS.get(d, (d,))[0] for d in shape]
+        sizes = ["any" if d is None else str(d if isinstance(d, int) else self.dims.get(d, "?")) for d in shape]
+        text = "(" + ", ".join(names) + ("," if len(shape) == 1 else "") + ")"
+        return text if names == sizes else f"{text} = (" + ", ".join(sizes) + ("," if len(shape) == 1 else "") + ")"
+
+
+#: the sleeper-end envelopes every summary holds (n_s, 2), and the optional groups' members
+SLEEPER_ENDS = ("max_displacement", "max_velocity", "max_acceleration", "max_ballast_force", "max_ballast_energy",
+                "dissipated_energy", "max_ballast_power", "static_ballast_force", "trackbed_stiffness")
+SUPPORTS = ("sleeper", "side", "y", "nonlinear", "gap", "preload", "max_compression", "min_compression",
+            "max_force", "min_force", "lift_offs", "gap_closures", "first_closure_time")
+BEARER_NODES = ("node_sleeper", "node_y", "max_deflection", "min_deflection")
+BEARER_ELEMENTS = ("element_sleeper", "element_y", "max_moment", "min_moment", "max_stress", "min_stress")
+CONTACT_SUMMARY = ("max_normal_force", "max_lateral_force", "max_peak_pressure", "max_t_gamma", "max_rcf_damage",
+                   "max_fatigue_index", "max_radius_difference", "min_y_rail", "max_y_rail", "max_wheelset_y")
+
+
+def check_summary(root: h5py.Group, kind: str | None = None) -> Layout:
+    """Check the summary groups of a run, a settlement file or a study case
+    (``root``; see the module docstring); RunFileError at the first problem."""
+    if kind is None:
+        kind = kind_name(root.file.attrs.get("format"))
+    c = Layout(root, kind)
+    c.attr("name", "text")
+    c.attr("six_foot_side", ("left", "right"))
+    c.attr("filter_cutoff", "number")
+    c.dataset("sleepers/x", ("n_s",))
+    c.group("summary")
+    for name in WHEEL_SUMMARY:
+        c.dataset(f"summary/wheels/{name}", ("n_w",), "int" if name in ("rail", "wheelset") else "num")
+    c.index("summary/wheels/rail", 2)
+    c.index("summary/wheels/wheelset", "n_w")  # wheelsets are counted (np.bincount): at most one per wheel
+    for name in IMPACTS:
+        c.dataset(f"summary/impacts/{name}", ("n_i",), "int" if name == "wheel" else "num")
+    c.index("summary/impacts/wheel", "n_w")
+    ends = c.members("summary/sleeper_ends", ("n_s", 2), required=SLEEPER_ENDS)
+    c.dataset("summary/pad_force_max", ("n_s", 2))
+    # the inputs of settlement laws and fits: a run is never written with non-finite ones
+    for name in ["sleepers/x", "summary/wheels/static_load", "summary/pad_force_max",
+                 *(f"summary/sleeper_ends/{m}" for m in sorted(ends))]:
+        c.finite(name)
+    for name, shape in (("lead_in", ()), ("lead_in_time", ()), ("loaded_span", (2,))):
+        c.dataset(f"summary/{name}", shape, optional=True)
+    if c.members("summary/supports", ("n_sup",), required=SUPPORTS, optional=True) is not None:
+        for name in ("sleeper", "side"):
+            c.dataset(f"summary/supports/{name}", ("n_sup",), "int")
+        c.index("summary/supports/sleeper", "n_s")
+        c.index("summary/supports/side", 2)
+    if c.group("summary/bearers", optional=True) is not None:
+        for names, dim in ((BEARER_NODES, "n_bn"), (BEARER_ELEMENTS, "n_be")):
+            for name in names:
+                c.dataset(f"summary/bearers/{name}", (dim,), "int" if name.endswith("_sleeper") else "num")
+        c.index("summary/bearers/node_sleeper", "n_s")
+        c.index("summary/bearers/element_sleeper", "n_s")
+    c.members("summary/contact", ("n_w",), required=CONTACT_SUMMARY, optional=True)
+    return c
+
+
+def _check_run(f: h5py.File, s: RunSummary):
+    """Check the histories of a run file whose summary ``s`` was read."""
+    c = Layout(f, "run", {"n_w": s.wheel_rail.size, "n_s": s.sleeper_x.size})
+    c.attr("vtirun_version", "text")
+    c.dataset("scenario", (), "text")
+    c.dataset("time", ("n_t",))
+    for name in WHEELS:
+        per_wheel = name in ("rail", "wheelset", "static_load")
+        c.dataset(f"wheels/{name}", ("n_w",) if per_wheel else ("n_t", "n_w"),
+                  "int" if name in ("rail", "wheelset") else "num")
+    c.index("wheels/rail", 2)
+    if "contact" in c.group("wheels"):
+        c.members("wheels/contact", ("n_t", "n_w"))
+    c.dataset("histories/time", ("n_h",))
+    for name in HISTORIES:
+        c.dataset(f"histories/{name}", ("n_h", "n_s", 2))
+    c.dataset("diagnostics/iterations", ("n_t",))

@@ -16,6 +16,9 @@ Layout (datasets carry a ``unit`` attribute as in run files)::
 Every finished case is committed by writing a complete new file under a
 temporary name and renaming it over the old one, so an interrupted sweep
 (Ctrl-C, a killed process, a full disk) leaves the last committed file intact.
+The readers check what they use (the cases table, each finished case's summary;
+:func:`check_cases`, :func:`vtirun.io.hdf5.check_summary`) and raise
+:class:`vtirun.io.hdf5.RunFileError` for a file that is not a complete study.
 """
 
 from __future__ import annotations
@@ -29,10 +32,11 @@ import h5py
 import numpy as np
 
 from vtirun import __version__
-from vtirun.io.hdf5 import atomic_write, open_file, read_summary, write_summary
+from vtirun.io.hdf5 import STUDY_FORMAT, Layout, RunFileError, atomic_write, open_file, read_summary, study_case, \
+    write_summary
 from vtirun.result import RunSummary
 
-FORMAT = "vtirun-study/1"
+FORMAT = STUDY_FORMAT
 _TEXT = h5py.string_dtype()
 
 
@@ -52,8 +56,9 @@ class CaseRecord:
     traceback: str = ""
 
 
-def _open(path) -> h5py.File:
-    return open_file(path, FORMAT)
+def _open(path, command: str | None = None):
+    """``with _open(path) as f``: the open study file (RunFileError if it is not one)."""
+    return open_file(path, FORMAT, command)
 
 
 def _texts(ds) -> list[str]:
@@ -75,12 +80,31 @@ class CasesTable:
         return {i for i, s in zip(self.ids, self.status) if s == "ok"}
 
 
-def read_cases(path) -> CasesTable:
-    with _open(path) as f:
+def read_cases(path, command: str | None = None) -> CasesTable:
+    """The /cases table of a study file (RunFileError if it is not a complete one)."""
+    with _open(path, command) as f:
         return _cases(f)
 
 
+def check_cases(f: h5py.File) -> Layout:
+    """Check the /cases table of an open study file: every column one row per case."""
+    c = Layout(f, "study")
+    for name in ("id", "status", "error", "traceback"):
+        c.dataset(f"cases/{name}", ("n_c",), "text")
+    c.dataset("cases/run_time", ("n_c",))
+    c.members("cases/params", ("n_c",), "text")
+    c.members("cases/values", ("n_c",))
+    ids, status = _texts(f["cases/id"]), _texts(f["cases/status"])
+    if len(set(ids)) != len(ids):
+        c.fail(f"cases/id repeats case {next(i for i in ids if ids.count(i) > 1)[:40]!r}")
+    if not set(status) <= {"ok", "failed"}:
+        c.fail(f"cases/status holds {next(s for s in status if s not in ('ok', 'failed'))[:40]!r}, "
+               "expected ok or failed")
+    return c
+
+
 def _cases(f: h5py.File) -> CasesTable:
+    check_cases(f)
     c = f["cases"]
     return CasesTable(
         ids=_texts(c["id"]), status=_texts(c["status"]), run_time=c["run_time"][()], error=_texts(c["error"]),
@@ -88,16 +112,23 @@ def _cases(f: h5py.File) -> CasesTable:
         values={str(v.attrs.get("label", k)): v[()] for k, v in c["values"].items()})
 
 
-def read_case(path, case_id: str) -> RunSummary:
-    with _open(path) as f:
-        return read_summary(f["case"][case_id])
+def read_case(path, case_id: str, command: str | None = None) -> RunSummary:
+    """The summary of one finished case (RunFileError naming the cases if there is none of that id)."""
+    with _open(path, command) as f:
+        return read_summary(study_case(f, case_id))
 
 
-def read_all(path) -> tuple[CasesTable, dict[str, RunSummary]]:
+def read_all(path, command: str | None = None) -> tuple[CasesTable, dict[str, RunSummary]]:
     """The cases table and the summary of every ok case."""
-    with _open(path) as f:
+    with _open(path, command) as f:
         table = _cases(f)
-        return table, {i: read_summary(f["case"][i]) for i in table.done()}
+        groups = Layout(f, "study").group("case")
+        for i in sorted(table.done()):
+            if not isinstance(groups.get(i), h5py.Group):
+                raise RunFileError(f"{path}: not a complete vtirun study file (damaged, or written by another "
+                                   f"program): case {i} is ok in cases/status but has no group case/{i}")
+        done = table.done()
+        return table, {i: read_summary(groups[i]) for i in table.ids if i in done}  # in the table's order
 
 
 def _write_table(f: h5py.File, rows: list[dict], labels: list[str]):
@@ -141,7 +172,7 @@ def commit(path: str | os.PathLike, name: str, sweep_yaml: str, labels: list[str
         rows = []
         cases = f.create_group("case")
         if path.exists():
-            with _open(path) as old:
+            with open_file(path, FORMAT, writes_elsewhere=True) as old:  # copies cases into the new file
                 for row in _old_rows(old):
                     if row["id"] in new_ids or (keep is not None and row["id"] not in keep):
                         continue

@@ -13,10 +13,13 @@ or any other with those two methods.
 
 Robustness: a file is written under a temporary name in the same folder and
 renamed into place (``os.replace``, atomic on one file system), so a crash or a
-concurrent writer never leaves a partial file under the final name. A file that
-cannot be read (truncated, corrupt, not an npz, unreadable) is reported as a
-miss, so the table is rebuilt and the file replaced; a folder that cannot be
-written only costs the rebuild next time. Neither is an error.
+concurrent writer never leaves a partial file under the final name; the
+temporary is named for the writing process, and each write removes those of
+processes that no longer exist (:func:`vtirun.io.files.remove_stale_temporaries`).
+A file that cannot be read (truncated, corrupt, bit-flipped, not an npz,
+unreadable) is reported as a miss, so the table is rebuilt and the file
+replaced; a folder that cannot be written only costs the rebuild next time.
+Neither is an error.
 """
 
 from __future__ import annotations
@@ -24,8 +27,6 @@ from __future__ import annotations
 import logging
 import os
 import re
-import tempfile
-import zipfile
 from pathlib import Path
 
 import numpy as np
@@ -60,14 +61,20 @@ class FileTableCache:
         """The arrays stored under ``key``, or None if there are none or the
         file cannot be read (it is then removed, to be rebuilt)."""
         path = self.path(key)
-        if not path.is_file():
-            return None
         try:
+            if not path.is_file():
+                return None
             with np.load(path, allow_pickle=False) as data:
-                return {name: data[name] for name in data.files}
-        except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile) as err:
-            log.warning("contact table cache %s unreadable (%s); rebuilding", path, err)
-            path.unlink(missing_ok=True)
+                if not hasattr(data, "files"):  # a bare .npy, not an npz
+                    raise ValueError("not an npz archive")
+                return {name: np.asarray(data[name]) for name in data.files}
+        except Exception as err:  # noqa: BLE001 - any damage (zip, npy header, tokenizer, memory) is a miss
+            log.warning("contact table cache %s unreadable (%s: %s); rebuilding", path, type(err).__name__,
+                        str(err)[:200])
+            try:
+                path.unlink(missing_ok=True)
+            except OSError:
+                pass  # a folder we cannot write: put() will say so
             return None
 
     def put(self, key: str, arrays: dict[str, np.ndarray]) -> Path | None:
@@ -76,8 +83,10 @@ class FileTableCache:
         path = self.path(key)
         tmp = None
         try:
+            from vtirun.io.files import temporary_file  # named for this process; stale ones of dead ones removed
+
             self.folder.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=self.folder)
+            fd, tmp = temporary_file(path)
             with os.fdopen(fd, "wb") as f:
                 np.savez(f, **arrays)
             os.replace(tmp, path)

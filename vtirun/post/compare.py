@@ -43,11 +43,13 @@ def compare(a: dict[str, np.ndarray], b: dict[str, np.ndarray], rtol: float, ato
         x, y = x.astype(float), y.astype(float)
         both_nan = np.isnan(x) & np.isnan(y)
         one_nan = np.isnan(x) ^ np.isnan(y)
-        diff = np.where(both_nan, 0.0, np.where(one_nan, np.inf, np.abs(x - y)))
-        ok = bool(np.all(np.isclose(x, y, rtol=rtol, atol=atol, equal_nan=True)))
-        scale = np.maximum(np.abs(y), np.finfo(float).tiny)
-        max_abs = float(np.nanmax(diff)) if diff.size else 0.0
-        max_rel = float(np.nanmax(np.where(both_nan, 0.0, diff / scale))) if diff.size else 0.0
+        with np.errstate(over="ignore", invalid="ignore"):  # inf - inf, huge / tiny: a difference, not a warning
+            diff = np.where(both_nan, 0.0, np.where(one_nan, np.inf, np.abs(x - y)))
+            ok = bool(np.all(np.isclose(x, y, rtol=rtol, atol=atol, equal_nan=True)))
+            scale = np.maximum(np.abs(y), np.finfo(float).tiny)
+            max_abs = float(np.nanmax(diff)) if diff.size and not np.all(np.isnan(diff)) else 0.0
+            rel = np.where(both_nan, 0.0, diff / scale)
+            max_rel = float(np.nanmax(rel)) if rel.size and not np.all(np.isnan(rel)) else 0.0
         out.append(Difference(path, max_abs, max_rel, ok))
     return out
 

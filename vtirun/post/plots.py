@@ -7,6 +7,7 @@ with units, and stores the axis labels in the PNG's metadata (keys "xlabel",
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import matplotlib
@@ -14,6 +15,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+
+from vtirun.io.files import write_atomically  # noqa: E402
 
 
 def _save(fig, ax, path, title: str):
@@ -23,8 +26,14 @@ def _save(fig, ax, path, title: str):
     if ax.get_legend_handles_labels()[0]:
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata={"Title": title, "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel()})
-    plt.close(fig)
+    meta = {"Title": title, "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel()}
+    try:
+        if isinstance(path, (str, os.PathLike)):  # a file is written whole or not at all
+            write_atomically(path, lambda tmp: fig.savefig(tmp, dpi=110, format="png", metadata=meta))
+        else:
+            fig.savefig(path, dpi=110, format="png", metadata=meta)
+    finally:
+        plt.close(fig)
     return path
 
 

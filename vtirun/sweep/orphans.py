@@ -11,23 +11,11 @@ import os
 import threading
 import time
 
+from vtirun.io.files import alive
+
 _started: set[int] = set()
 #: seconds between two looks at the parent
 POLL = 0.5
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:  # it exists, owned by someone else
-        return True
-    try:  # a killed parent that its own parent has not reaped yet is a zombie
-        with open(f"/proc/{pid}/stat", "rb") as fh:
-            return fh.read().rsplit(b")", 1)[1].split()[0] != b"Z"
-    except OSError:
-        return True
 
 
 def exit_with(parent_pid: int) -> None:
@@ -41,7 +29,7 @@ def exit_with(parent_pid: int) -> None:
     def watch():
         while True:
             time.sleep(POLL)
-            if not _alive(parent_pid) or (ppid == parent_pid and os.getppid() != ppid):
+            if not alive(parent_pid) or (ppid == parent_pid and os.getppid() != ppid):
                 os._exit(1)
 
     threading.Thread(target=watch, name="vtirun-parent-watch", daemon=True).start()
