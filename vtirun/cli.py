@@ -96,14 +96,11 @@ def _prepared(scenario: Path, output: Path | None = None):
     return sc, source, prep
 
 
-def _study(result_file: Path):
+def _study(result_file: Path, command: str | None = None):
     """A study's cases table and the summaries of its finished cases, or exit 2."""
-    from vtirun.io import hdf5, study
+    from vtirun.io import study
 
-    try:
-        t, summaries = study.read_all(result_file)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    t, summaries = study.read_all(result_file, command)  # RunFileError: exit 2 (see _mapped)
     if not summaries:
         _fail(f"{result_file}: no finished case")
     return t, summaries
@@ -176,12 +173,13 @@ def summary(
     """Print P1/P2 per wheel and the sleeper-end maxima of a run."""
     from vtirun.io import hdf5
 
-    try:
-        result = hdf5.read_run_summary(run)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    result = hdf5.read_run_summary(run, "summary")  # RunFileError: exit 2 with its message (see _mapped)
     typer.echo(f"{result.name}\n" if fmt is Format.text else "", nl=False)
     typer.echo(_render(_tables(result, table), fmt))
+
+
+#: cases `vtirun sweep --list` expands without --yes even above confirm_above (about a second)
+LIST_WITHOUT_YES = 1000
 
 
 @app.command()
@@ -202,9 +200,17 @@ def sweep(
     from vtirun.config.errors import ScenarioError
     from vtirun.post.table import Table
     from vtirun.sweep.execute import cases_of, load_sweep, run_sweep
+    from vtirun.sweep.expand import count_cases
 
     try:
         ls = load_sweep(sweep_file)
+        # confirm_above before the sweep is expanded: a 10^7-case grid is refused at once
+        # (--list shows up to LIST_WITHOUT_YES cases without --yes)
+        n_cases = count_cases(ls.sweep, ls.source)
+        if n_cases > max(ls.sweep.confirm_above, LIST_WITHOUT_YES if list_ else 0) and not yes:
+            most = max(ls.sweep.confirm_above, LIST_WITHOUT_YES) if list_ else ls.sweep.confirm_above
+            _fail(f"{sweep_file}: {n_cases:,} cases is more than {'--list shows' if list_ else 'confirm_above ='} "
+                  f"{most}{' without --yes' if list_ else ''}; add --yes to {'list' if list_ else 'run'} them")
         cases = cases_of(ls)
     except ScenarioError as exc:
         _fail(str(exc))
@@ -302,11 +308,21 @@ def receptance(
     from vtirun.post.table import Table
     from vtirun.prepare import RAIL
 
-    tr = _prepared(scenario)[2].problem.track
-    if not tr.nodes_x[0] <= at <= tr.nodes_x[-1]:
-        _fail(f"--at {at}: outside the rails ({tr.nodes_x[0]:.3f} to {tr.nodes_x[-1]:.3f} m)")
+    from vtirun.config import limits
+
+    for name, value in (("--fmin", fmin), ("--fmax", fmax), ("--df", df), ("--at", at)):
+        if not np.isfinite(value):
+            _fail(f"{name} {value}: give a finite number")
     if fmax <= fmin:
         _fail("--fmax must be above --fmin")
+    sc, _, prep = _prepared(scenario)
+    tr = prep.problem.track
+    if not tr.nodes_x[0] <= at <= tr.nodes_x[-1]:
+        _fail(f"--at {at}: outside the rails ({tr.nodes_x[0]:.3f} to {tr.nodes_x[-1]:.3f} m)")
+    n_freqs, most = (fmax - fmin) / df + 1, limits.get("frequencies", sc.limits)
+    if not n_freqs <= most:
+        _fail(f"--fmin {fmin:g} --fmax {fmax:g} --df {df:g}: {n_freqs:.4g} frequencies, more than the limit of "
+              f"{most:.4g} ({limits.how_to_raise('frequencies')})")
     freqs = np.arange(fmin, fmax + 0.5 * df, df)
     r = RAIL[rail.value]
     h = rc.receptance(tr, at, freqs, (r,), response=(1 - r if cross else r, at))
@@ -421,55 +437,56 @@ def plot(
 
     if not output.parent.exists():
         _fail(f"{output}: folder {output.parent} does not exist")
-    try:
-        if what in (PlotKind.force, PlotKind.spectrum, PlotKind.trajectory):
-            try:
-                r = hdf5.read(result_file)
-            except hdf5.RunFileError:
-                _fail(f"{result_file}: {what.value} needs a run file from `vtirun simulate` (with the wheel histories)")
-            if wheel >= r.wheel_rail.size:
-                _fail(f"--wheel {wheel}: the run has wheels 0 to {r.wheel_rail.size - 1}")
-            {"force": plots.contact_force, "spectrum": plots.spectrum, "trajectory": plots.trajectory}[
-                what.value](r, wheel, output)
-        elif what is PlotKind.receptance:
-            with hdf5.open_file(result_file, hdf5.RECEPTANCE_FORMAT) as f:
-                label = f"{f.attrs['kind']}, {f.attrs['rail']} rail at x = {f.attrs['x']:g} m"
-                plots.receptance_curve(f["frequency"][()], f["receptance/magnitude"][()], label, output)
-        elif what is PlotKind.study:
-            t, summaries = study.read_all(result_file)
-            if x not in t.params or y not in METRICS or (group is not None and group not in t.params):
-                _fail(f"{result_file}: give --x and --group among {', '.join(t.params)}, --y among "
-                      f"{', '.join(METRICS)}")
-            ok = [n for n, (i, st_) in enumerate(zip(t.ids, t.status)) if st_ == "ok"]
-            fn, unit, k = METRICS[y]
-            xs = np.array([t.values[x][n] for n in ok])
-            ys = np.array([fn(summaries[t.ids[n]]) * k for n in ok])
-            groups = None
-            if group:
-                labels = np.array([t.params[group][n] for n in ok])
-                groups = {g: labels == g for g in sorted(set(labels))}
-            plots.study_quantity(xs, ys, f"{x} [SI]", f"{y} [{unit}]", f"{t.ids and result_file.name}: {y}",
-                                 output, groups)
+    # every reader raises RunFileError (exit 2, one message: what the file is and what this plot reads)
+    command = f"plot FILE {what.value}"
+    if what in (PlotKind.force, PlotKind.spectrum, PlotKind.trajectory):
+        r = hdf5.read(result_file, command)
+        if wheel >= r.wheel_rail.size:
+            _fail(f"--wheel {wheel}: the run has wheels 0 to {r.wheel_rail.size - 1}")
+        {"force": plots.contact_force, "spectrum": plots.spectrum, "trajectory": plots.trajectory}[
+            what.value](r, wheel, output)
+    elif what is PlotKind.receptance:
+        rec = hdf5.read_receptance(result_file, command)
+        label = f"{rec['kind']}, {rec['rail']} rail at x = {rec['x']:g} m"
+        plots.receptance_curve(rec["frequency"], rec["magnitude"], label, output)
+    elif what is PlotKind.study:
+        t, summaries = study.read_all(result_file, command)
+        if x not in t.params or y not in METRICS or (group is not None and group not in t.params):
+            _fail(f"{result_file}: give --x and --group among {', '.join(t.params)}, --y among "
+                  f"{', '.join(METRICS)}")
+        ok = [n for n, (i, st_) in enumerate(zip(t.ids, t.status)) if st_ == "ok"]
+        fn, unit, k = METRICS[y]
+        xs = np.array([t.values[x][n] for n in ok])
+        ys = np.array([fn(summaries[t.ids[n]]) * k for n in ok])
+        groups = None
+        if group:
+            labels = np.array([t.params[group][n] for n in ok])
+            groups = {g: labels == g for g in sorted(set(labels))}
+        plots.study_quantity(xs, ys, f"{x} [SI]", f"{y} [{unit}]", f"{t.ids and result_file.name}: {y}",
+                             output, groups)
+    else:
+        found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
+        if found == hdf5.STUDY_FORMAT and not case:
+            _fail(f"{result_file}: a study file; give the case to plot with --case ID "
+                  f"(`vtirun study info {result_file}` lists them)")
+        if found != hdf5.STUDY_FORMAT and case:
+            _fail(f"{result_file}: --case {case}: only a study file has cases, this is a "
+                  f"{'run' if found == hdf5.FORMAT else 'settlement'} file")
+        summary = study.read_case(result_file, case, command) if case else hdf5.read_run_summary(result_file, command)
+        if what is PlotKind.displacement:
+            plots.sleeper_displacement(summary, output)
+        elif what is PlotKind.ballast:
+            plots.ballast(summary, output)
+        elif what is PlotKind.stiffness:
+            plots.trackbed_stiffness(summary, output)
         else:
-            summary = study.read_case(result_file, case) if case else hdf5.read_run_summary(result_file)
-            if what is PlotKind.displacement:
-                plots.sleeper_displacement(summary, output)
-            elif what is PlotKind.ballast:
-                plots.ballast(summary, output)
-            elif what is PlotKind.stiffness:
-                plots.trackbed_stiffness(summary, output)
-            else:
-                uses, traffic = _laws_and_traffic(result_file, summary, law, case)
-                if not uses:
-                    _fail(f"{result_file}: the run has no settlement laws (no settlement block in its scenario); "
-                          "give --law NAME")
-                kind = "per_100_days" if traffic else "per_1e6_passes"
-                plots.settlement(summary, {u.label: rates(summary, u, traffic)[kind] for u in uses},
-                                 kind.replace("_", " "), output)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
-    except KeyError as exc:
-        _fail(f"{result_file}: no {exc.args[0]!r} in this file")
+            uses, traffic = _laws_and_traffic(result_file, summary, law, case)
+            if not uses:
+                _fail(f"{result_file}: the run has no settlement laws (no settlement block in its scenario); "
+                      "give --law NAME")
+            kind = "per_100_days" if traffic else "per_1e6_passes"
+            plots.settlement(summary, {u.label: rates(summary, u, traffic)[kind] for u in uses},
+                             kind.replace("_", " "), output)
     typer.echo(f"wrote {output}")
 
 
@@ -489,10 +506,8 @@ def report(
     from vtirun.post import settlement_table as st
     from vtirun.post.cases import forces_table
 
-    try:
-        run = hdf5.read(result_file)
-    except hdf5.RunFileError:
-        run = None
+    found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.STUDY_FORMAT), "report")
+    run = hdf5.read(result_file, "report") if found == hdf5.FORMAT else None
     if run is not None:
         s = run.summary()
         uses, traffic = _laws_and_traffic(result_file, s, None)
@@ -513,7 +528,7 @@ def report(
                 rp.table_html(st.run_table(s, uses, traffic))]))
         page = rp.page(f"vtirun report: {run.name}", sections, run.scenario_yaml)
     else:
-        t, summaries = _study(result_file)
+        t, summaries = _study(result_file, "report")
         ok = [n for n, s_ in enumerate(t.status) if s_ == "ok"]
         first = next(iter(t.params), None)
         items = [rp.table_html(forces_table(t.ids, t.status, t.params, summaries))]
@@ -646,10 +661,7 @@ def calibrate_settlement(
     from vtirun.settlement.laws import UnknownLawError
     from vtirun.settlement.laws import law as find_law
 
-    try:
-        summary = hdf5.read_run_summary(run_file)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    summary = hdf5.read_run_summary(run_file, "calibrate settlement")  # RunFileError: exit 2 (see _mapped)
     try:
         info = find_law(law)
     except UnknownLawError as exc:
@@ -694,20 +706,26 @@ def calibrate_settlement(
 def _read_recording(path: Path) -> tuple:
     """CSV with columns x [m], cess, 6ft (top level); one clear error per problem."""
     import csv
+    import io
 
     import numpy as np
 
+    from vtirun.io.text import read_input
+
+    text = read_input(path, "recording CSV file")  # InputFileError: exit 2, naming the file
     try:
-        with open(path, newline="") as fh:
+        with io.StringIO(text, newline="") as fh:
             rows = [r for r in csv.DictReader(line for line in fh if not line.startswith("#"))]
-    except OSError as exc:
-        _fail(f"{path}: cannot read the file ({exc.strerror or exc})")
+    except csv.Error as exc:
+        _fail(f"{path}: not a CSV file ({str(exc)[:80]})")
     if not rows or not {"x", "cess", "6ft"} <= set(rows[0]):
         _fail(f"{path}:1: the header needs the columns x, cess, 6ft")
     try:
         a = np.array([[float(r["x"]), float(r["cess"]), float(r["6ft"])] for r in rows])
     except (TypeError, ValueError):
         _fail(f"{path}: a value is not a number")
+    if not np.all(np.isfinite(a)):
+        _fail(f"{path}: a value is not a finite number")
     if a.shape[0] < 2 or np.any(np.diff(a[:, 0]) <= 0):
         _fail(f"{path}: x must increase strictly over at least two rows")
     return a[:, 0], a[:, 1], a[:, 2]
@@ -818,13 +836,10 @@ def study_info(
     """List the cases of a study with their status and parameters."""
     import numpy as np
 
-    from vtirun.io import hdf5, study
+    from vtirun.io import study
     from vtirun.post.table import Table
 
-    try:
-        t = study.read_cases(study_file)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    t = study.read_cases(study_file, "study info")  # RunFileError: exit 2 (see _mapped)
     cols = {"case": np.array(t.ids, dtype=object), "status": np.array(t.status, dtype=object)}
     cols.update({k: np.array(v, dtype=object) for k, v in t.params.items()})
     cols["run_time"] = t.run_time
@@ -847,17 +862,13 @@ def table_forces(
     from vtirun.io import hdf5, study
     from vtirun.post.cases import forces_table
 
-    try:
-        summary = hdf5.read_run_summary(result_file)
-    except hdf5.RunFileError:
-        summary = None
-    if summary is not None:
+    command = "table forces"
+    found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
+    if found != hdf5.STUDY_FORMAT:
+        summary = hdf5.read_run_summary(result_file, command)
         typer.echo(_render([summary.wheel_table(), summary.impact_table()], fmt))
         return
-    try:
-        t, summaries = study.read_all(result_file)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    t, summaries = study.read_all(result_file, command)
     unknown = [p for p in by or [] if p not in t.params]
     if unknown:
         _fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(t.params)}")
@@ -884,14 +895,16 @@ def table_settlement(
     from vtirun.settlement.rates import resolve
     from vtirun.settlement.traffic import combine
 
-    try:
-        summary = hdf5.read_run_summary(result_file)
+    command = "table settlement"
+    found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
+    if found != hdf5.STUDY_FORMAT:
+        summary = hdf5.read_run_summary(result_file, command)
         table, summaries = None, {}
-    except hdf5.RunFileError:
+    else:
         summary = None
-        table, summaries = _study(result_file)
+        table, summaries = _study(result_file, command)
     first = summary if summary is not None else next(iter(summaries.values()))
-    text = hdf5.scenario_text(result_file, None if summary is not None else next(iter(summaries)))
+    text = hdf5.scenario_text(result_file, None if summary is not None else next(iter(summaries)), command)
     try:
         block = load.loads(text, str(result_file))[0].settlement
     except ScenarioError:
@@ -928,10 +941,12 @@ def compare(
     from vtirun.post.compare import compare as compare_data
     from vtirun.post.compare import difference_table
 
-    try:
-        da, db = hdf5.datasets(a, only), hdf5.datasets(b, only)
-    except hdf5.RunFileError as exc:
-        _fail(str(exc))
+    kinds = [hdf5.kind_of(p, hdf5.FORMATS, "compare") for p in (a, b)]  # RunFileError: exit 2 (see _mapped)
+    if kinds[0] != kinds[1]:
+        names = [hdf5.kind_name(k) for k in kinds]
+        _fail(f"{a} is a vtirun {names[0]} file and {b} a vtirun {names[1]} file; `vtirun compare` compares two "
+              "files of the same kind")
+    da, db = hdf5.datasets(a, only, "compare"), hdf5.datasets(b, only, "compare")
     if not da and not db:
         _fail(f"nothing to compare under {only}")
     diffs = compare_data(da, db, rtol, atol)

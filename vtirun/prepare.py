@@ -9,14 +9,15 @@ are made here and reported against the scenario's key path and line.
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vtirun.config import schema
-from vtirun.config.errors import Problem, ScenarioError, line_of
+from vtirun.config import limits, schema
+from vtirun.config.errors import Problem, ScenarioError, excerpt, line_of
 from vtirun.config.yamlsource import YamlSource
 from vtirun.contact import hertz
 from vtirun.model import bearer, excitation, rails, track, vehicle
@@ -243,19 +244,26 @@ def build_vehicle(v: schema.Vehicle, check: _Checker, lateral: bool = False) -> 
     return vm
 
 
-def _read_measured(m: schema.Measured, base_dir: Path, path: tuple, check: _Checker):
+def _read_measured(m: schema.Measured, base_dir: Path, path: tuple, check: _Checker, file_mb: float | None = None):
+    from vtirun.io.text import InputFileError, read_input
+
     file = Path(m.file) if Path(m.file).is_absolute() else base_dir / m.file
     try:
-        with open(file, newline="") as fh:
-            rows = list(csv.DictReader(fh))
-    except OSError as exc:
-        check.add(path + ("file",), f"cannot read irregularity file '{file}': {exc.strerror or exc}")
+        rows = list(csv.DictReader(io.StringIO(read_input(file, "irregularity file", limit_mb=file_mb),
+                                               newline="")))
+    except InputFileError as exc:
+        where = ", ".join(([f"line {exc.line}"] if exc.line else []) + ([exc.detail] if exc.detail else []))
+        check.add(path + ("file",), f"cannot read irregularity file '{exc.path}': {exc.reason}"
+                  + (f" ({where})" if where else ""))
+        return []
+    except csv.Error as exc:
+        check.add(path + ("file",), f"'{file}' is not a CSV file ({str(exc)[:80]})")
         return []
     try:
         x = np.array([float(r[m.x_column]) for r in rows])
         cols = {rail: np.array([float(r[c]) for r in rows]) for rail, c in m.columns.items()}
     except KeyError as exc:
-        check.add(path + ("columns",), f"'{file}' has no column {exc}")
+        check.add(path + ("columns",), f"'{file}' has no column {excerpt(exc.args[0])}")
         return []
     except (TypeError, ValueError):
         check.add(path + ("file",), f"'{file}' holds a value that is not a number")
@@ -267,7 +275,7 @@ def _read_measured(m: schema.Measured, base_dir: Path, path: tuple, check: _Chec
     return [excitation.measured(RAIL[rail], x, sign * m.scale * z) for rail, z in cols.items()]
 
 
-def build_irregularity(items, base_dir: Path, check: _Checker) -> excitation.Irregularity:
+def build_irregularity(items, base_dir: Path, check: _Checker, file_mb: float | None = None) -> excitation.Irregularity:
     comps = []
     for i, e in enumerate(items):
         path = ("excitation", i)
@@ -278,7 +286,7 @@ def build_irregularity(items, base_dir: Path, check: _Checker) -> excitation.Irr
             comps.append(excitation.crossing_path(RAIL[e.rail], e.transfer, e.wing_angle, e.wing_length,
                                                   e.nose_length))
         elif isinstance(e, schema.Measured):
-            comps += _read_measured(e, base_dir, path, check)
+            comps += _read_measured(e, base_dir, path, check, file_mb)
     return excitation.Irregularity(tuple(comps))
 
 
@@ -350,6 +358,43 @@ def _check_path(check: _Checker, tm, start: float, wheel_x: np.ndarray, distance
                            f"{x_last:.3f} m")
 
 
+def _check_sizes(sc: schema.Scenario, lim: dict, three_d: bool, check: _Checker) -> None:
+    """Steps, DOFs and stored histories within the limits (vtirun.config.limits),
+    from the scenario alone: before any array is allocated."""
+    def over(name, count, key, what):
+        if not count <= lim[name]:  # also NaN
+            shown = f"{float(count):.4g}" if math.isfinite(count) else "too many"
+            check.add(key, f"{what}: {shown}, more than the limit of {lim[name]:.4g} ({limits.how_to_raise(name)})")
+            return True
+        return False
+
+    sv, sl = sc.solver, sc.track.sleepers
+    n_s = sl.count if sl.positions is None else len(sl.positions)
+    kinds = sl.model if isinstance(sl.model, list) else [sl.model]
+    per_sleeper = max(3, 2 * (sl.elements + 1) if "flexible" in kinds else 10 if "semi-flexible" in kinds else 3)
+    nodes = (n_s - 1) * sv.elements_per_bay + 2 * max(1, sv.elements_per_bay // 2) + 1
+    dofs = 2 * nodes * (4 if three_d else 2) + n_s * per_sleeper
+    if over("dofs", dofs, ("solver", "elements_per_bay"), "the track model would have about this many degrees of "
+            "freedom (sleepers x elements_per_bay x rails and sleeper DOFs)"):
+        return
+    mover = sc.vehicle if sc.vehicle is not None else sc.load
+    if sv.duration is not None:
+        steps, key, how = sv.duration / sv.time_step, ("solver", "duration"), "duration / time_step"
+    elif mover.speed > 0:
+        steps, key, how = sv.distance / (mover.speed * sv.time_step), ("solver", "distance"), \
+            "distance / (speed x time_step)"
+    else:
+        return  # a stationary load without a duration: prepare reports it
+    if over("steps", steps, key, f"the run would take this many time steps ({how})"):
+        return
+    n_w = 2 * len(sc.vehicle.wheelsets) if sc.vehicle is not None else len(sc.load.rails)
+    if over("history_values", steps * n_w, key, "each per-wheel history would hold this many values (steps x wheels)"):
+        return
+    over("history_values", (steps / sc.output.decimation + 1) * 2 * n_s, ("output", "decimation"),
+         "each sleeper-end history would hold this many values (steps / decimation x sleeper ends); "
+         "raise the decimation")
+
+
 def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Path | None = None) -> Prepared:
     """Build the run problem; raises ScenarioError naming key paths (and lines)."""
     check = _Checker(source)
@@ -359,9 +404,12 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     if three_d and sc.vehicle is None:
         check.add(("contact", "model"), "the profile contact needs a vehicle (wheelsets), not a prescribed load")
         check.raise_if_any()
+    lim = limits.resolve(sc.limits)
+    _check_sizes(sc, lim, three_d, check)  # before anything is allocated
+    check.raise_if_any()
     tm, base = build_track(sc.track, sc.solver.elements_per_bay, check, lateral=three_d)
     vm = build_vehicle(sc.vehicle, check, three_d) if sc.vehicle is not None else _placeholder_vehicle(sc.load)
-    irr = build_irregularity(sc.excitation, base_dir, check)
+    irr = build_irregularity(sc.excitation, base_dir, check, lim["file_mb"])
     check.raise_if_any()
 
     sv = sc.solver
@@ -409,6 +457,14 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
                                             sc.vehicle.wheel_radius, check)
         irr = excitation.Irregularity(irr.components + tuple(events))
         lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
+        for i, w in enumerate(sc.vehicle.wheelsets):
+            lo, hi = prepare_profiles.lateral_range(c3, start + w.x)
+            if not lo - 1e-9 <= w.lateral_start <= hi + 1e-9:
+                check.add(("vehicle", "wheelsets", i, "lateral_start"),
+                          f"{w.lateral_start * 1e3:g} mm is outside the range of the contact table at the wheelset's "
+                          f"start x = {start + w.x:.3f} m: {lo * 1e3:.2f} to {hi * 1e3:.2f} mm (the table spans "
+                          f"+-{sc.contact.lateral_range * 1e3:g} mm, contact.lateral_range)")
+        check.raise_if_any()
     lead_in = 0.0 if sc.vehicle is None or speed <= 0 else _lead_in(sv.lead_in, start, vm, irr, distance, check)
     check.raise_if_any()
     problem = RunProblem(
@@ -417,7 +473,30 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
         max_iterations=sv.max_iterations, decimation=sc.output.decimation, applied=applied,
         applied_static=applied_static, contact3d=c3, initial_lateral=lateral0, lead_in=lead_in,
         conditionally_stable=sv.allow_conditionally_stable)
+    if three_d and np.any(lateral0 != 0):
+        _check_lateral_start(sc, problem, check)
     return Prepared(problem, irr, wheel_load)
+
+
+def _check_lateral_start(sc: schema.Scenario, problem: RunProblem, check: _Checker) -> None:
+    """A wheelset started off centre rolls as it settles on both rails, which moves its
+    contact further out: the static start must still find it in the contact table.
+    Solved here as the run will (one factorisation), so that a start the table does
+    not cover is bad input (exit 2), not a failed run."""
+    from vtirun.contact.geometry import ContactGeometryError
+    from vtirun.solver import banded
+    from vtirun.solver.coupled import static_state
+
+    try:
+        static_state(problem, banded.factorize(problem.track.stiffness).solve, problem.start_x, 0.0)
+    except ContactGeometryError as exc:
+        starts = [abs(w.lateral_start) for w in sc.vehicle.wheelsets]
+        i = int(np.argmax(starts))
+        check.add(("vehicle", "wheelsets", i, "lateral_start"),
+                  f"{sc.vehicle.wheelsets[i].lateral_start * 1e3:g} mm: the wheelsets find no contact as they settle "
+                  f"at the start ({exc}): a displaced wheelset rolls, which moves its contact beyond the table's "
+                  f"+-{sc.contact.lateral_range * 1e3:g} mm (contact.lateral_range); start it nearer the centre")
+        check.raise_if_any()
 
 
 #: default lead-in [m]: a few wavelengths of the wheel-on-track bounce (20-100 Hz)

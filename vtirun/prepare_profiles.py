@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from vtirun.config import schema
+from vtirun.config import limits, schema
 from vtirun.contact import track_table as tt
 from vtirun.contact.creep import combined_elastic_constants
 from vtirun.contact.geometry import ContactGeometryError
@@ -27,32 +27,66 @@ from vtirun.solver.coupled import Contact3D
 #: the contact table extends this far [m] beyond the wheels' path
 MARGIN = 1.0
 
+#: slice spacing [m] of a parametric crossing (CrossingDesign.slices)
+DESIGN_SPACING = 0.01
 
-def _profile(spec, kind: str, builtin, base_dir: Path, key: tuple, check):
+
+def _profile(spec, kind: str, builtin, base_dir: Path, key: tuple, check, max_mb: float | None = None):
     if isinstance(spec, str):
         return builtin(spec)
-    path = (base_dir / spec.file).resolve()
+    path = base_dir / spec.file
     try:
+        path = path.resolve()
         if path.suffix.lower() in (".prw", ".prr"):
-            return read_simpack(path)
-        return read_text(path, kind, units=spec.units)
-    except (ProfileError, OSError) as exc:
-        check.add(key + ("file",), f"{path}: {exc}")
+            return read_simpack(path, max_mb=max_mb)
+        return read_text(path, kind, units=spec.units, max_mb=max_mb)
+    except (ProfileError, OSError, ValueError) as exc:
+        check.add(key + ("file",), str(exc) if isinstance(exc, ProfileError) else f"{spec.file[:200]}: {exc}")
         return None
 
 
-def _crossing(spec: schema.CrossingSpec, base_dir: Path, check) -> Crossing | None:
+def _crossing(spec: schema.CrossingSpec, base_dir: Path, check, max_slices: float = math.inf,
+              max_mb: float | None = None) -> Crossing | None:
     options = {"hand": spec.hand, "direction": spec.direction}
     try:
         if spec.slices is not None:
-            return Crossing.read((base_dir / spec.slices).resolve(), **options)
+            return Crossing.read((base_dir / spec.slices).resolve(), max_slices=max_slices, max_mb=max_mb, **options)
         d = spec.design
-        return parametric_crossing(CrossingDesign(n=d.n, topping=d.topping, topping_length=d.topping_length,
-                                                  wing_rise=d.wing_rise, flangeway=d.flangeway, nose_tip=d.nose_tip),
-                                   **options)
+        design = CrossingDesign(n=d.n, topping=d.topping, topping_length=d.topping_length, wing_rise=d.wing_rise,
+                                flangeway=d.flangeway, nose_tip=d.nose_tip)
+        points = [design.throat, design.nose_tip - design.rise_length, design.nose_tip,
+                  design.nose_tip + design.topping_length, design.wing_end, design.legs_apart]
+        count = (max(points) - min(points) + 1.0) / DESIGN_SPACING
+        if not count <= max_slices:
+            check.add(("contact", "crossing", "design"), f"the design spans {max(points) - min(points):.4g} m, "
+                      f"about {count:.4g} slices at {DESIGN_SPACING * 1e3:g} mm, more than the limit of "
+                      f"{max_slices:.4g} ({limits.how_to_raise('slices')})")
+            return None
+        return parametric_crossing(design, spacing=DESIGN_SPACING, **options)
     except (ProfileError, OSError, ValueError) as exc:
         check.add(("contact", "crossing", "slices" if spec.slices else "design"), str(exc))
         return None
+
+
+def lateral_range(c3: Contact3D, x: float) -> tuple[float, float]:
+    """The lateral displacements y_w [m] around 0 over which the contact table of
+    ``c3`` has contact at travel position ``x`` [m] (wheelset roll 0): the grid rows
+    on either side of y_w = 0 up to the first without contact. (nan, nan) if the
+    centred wheelset has none there."""
+    n_y = c3.packed.shape[3]
+    ys = c3.y_start + c3.y_step * np.arange(n_y)
+    out = np.empty((tt.N_FIELDS, 2))
+    ok = np.array([tt.lookup_track(c3.packed, c3.x_tab, c3.y_start, c3.y_step, c3.nominal_radius, float(x),
+                                   float(y), 0.0, out) == tt.OK for y in ys])
+    j = int(np.argmin(np.abs(ys)))
+    if not ok[j]:
+        return math.nan, math.nan
+    lo = hi = j
+    while lo > 0 and ok[lo - 1]:
+        lo -= 1
+    while hi < n_y - 1 and ok[hi + 1]:
+        hi += 1
+    return float(ys[lo]), float(ys[hi])
 
 
 def transfer_position(table: tt.TrackContactTable, side: int) -> float | None:
@@ -70,12 +104,38 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
     """(Contact3D, extra irregularity components with the crossing's transfer
     event) for the scenario; ``path_x`` (lo, hi) [m] the range the wheels cover."""
     c = sc.contact
-    layout = TrackLayout(gauge=c.gauge, inclination=c.inclination, back_to_back=c.back_to_back)
-    wheel = _profile(c.wheel, "wheel", lambda name: s1002(), base_dir, ("contact", "wheel"), check)
-    rail = _profile(c.rail, "rail", rail_head, base_dir, ("contact", "rail"), check)
-    crossing = _crossing(c.crossing, base_dir, check) if c.crossing is not None else None
-    check.raise_if_any()
+    lim = limits.resolve(sc.limits)
+    try:
+        layout = TrackLayout(gauge=c.gauge, inclination=c.inclination, back_to_back=c.back_to_back)
+    except ValueError as exc:
+        check.add(("contact",), str(exc))
+        check.raise_if_any()
+    n_y = 2 * c.lateral_range / c.lateral_step + 1
     lo, hi = path_x[0] - MARGIN, path_x[1] + MARGIN
+    if not n_y <= lim["table_points"]:
+        check.add(("contact", "lateral_step"), f"the contact table would have {n_y:.4g} lateral positions, more "
+                  f"than the limit of {lim['table_points']:.4g} points ({limits.how_to_raise('table_points')})")
+    check.raise_if_any()
+    wheel = _profile(c.wheel, "wheel", lambda name: s1002(), base_dir, ("contact", "wheel"), check, lim["file_mb"])
+    rail = _profile(c.rail, "rail", rail_head, base_dir, ("contact", "rail"), check, lim["file_mb"])
+    crossing = (_crossing(c.crossing, base_dir, check, lim["slices"], lim["file_mb"]) if c.crossing is not None
+                else None)
+    check.raise_if_any()
+    x_table = None
+    if crossing is not None:  # at most: every slice on the path, and one position per table_spacing
+        pos = c.crossing.position
+        n_x = int(np.count_nonzero((crossing.x > lo - pos) & (crossing.x < hi - pos))) + \
+            (hi - lo) / c.crossing.table_spacing + 2
+        if n_x * n_y <= 20 * lim["table_points"]:  # cheap enough to lay out: count them
+            x_table = tt.crossing_positions(crossing, lo - pos, hi - pos, c.crossing.table_spacing) + pos
+            n_x = x_table.size
+        if not n_x * n_y <= lim["table_points"]:
+            check.add(("contact", "crossing", "table_spacing"),
+                      f"the contact table would have {n_x * n_y:.4g} points ({n_x:.4g} positions over "
+                      f"{hi - lo:.4g} m of track, every {c.crossing.table_spacing:g} m and at every slice, times "
+                      f"{n_y:.4g} lateral positions every contact.lateral_step), more than the limit of "
+                      f"{lim['table_points']:.4g} ({limits.how_to_raise('table_points')})")
+            check.raise_if_any()
     if crossing is None:
         sides = place_rails(rail, layout)
         x = np.array([lo])
@@ -84,7 +144,7 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
             return sides
     else:
         pos = c.crossing.position
-        x = tt.crossing_positions(crossing, lo - pos, hi - pos, c.crossing.table_spacing) + pos
+        x = x_table
 
         def rails_at(x_track):
             return crossing.rails_at(x_track - pos, layout)
@@ -94,6 +154,9 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
                                        curvature_window=c.curvature_window, cache=FileTableCache())
     except ContactGeometryError as exc:
         check.add(("contact", "gauge"), f"the wheels find no rail: {exc}")
+        check.raise_if_any()
+    except ValueError as exc:  # a table the geometry cannot give (e.g. a grid of fewer than 2 rows)
+        check.add(("contact",), f"no contact table: {exc}")
         check.raise_if_any()
     shear, _ = combined_elastic_constants(c.young, c.poisson, c.young, c.poisson)
     fields = np.array([tt.FIELDS.index(n) for n in FIELDS], np.int64)

@@ -88,6 +88,137 @@ _QUANTITY_RE = re.compile(
     r"\s*(?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)\s*(?P<unit>.*?)\s*"
 )
 
+# Longest quantity string read, and longest unit expression: "150 kN/mm" is 9
+# characters; a longer string is a mistake (or an attack on the parser).
+MAX_QUANTITY_CHARS = 100
+MAX_UNIT_CHARS = 40
+
+# Largest exponent in a unit expression (m^4 is the largest the schema needs).
+MAX_UNIT_EXPONENT = 12
+
+# The tokens a unit expression may hold. pint evaluates numbers in a unit
+# expression exactly, so "m/s**10**10**10" would never return: numbers are
+# only accepted as small exponents, or as the 1 of "1/s".
+_UNIT_TOKEN = re.compile(r"\s*(?:(?P<power>\*\*|\^)|(?P<op>[*/()])|(?P<sign>[+-])"
+                         r"|(?P<number>(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)"
+                         r"|(?P<name>(?:(?![\u00b2\u00b3\u00b9\u2070-\u209f])[^\W\d]|[\u00b0\u00b5\u2126])(?:(?![\u00b2\u00b3\u00b9\u2070-\u209f])\w)*|%)"
+                         r"|(?P<super>[\u00b2\u00b3]))")
+
+#: Largest plausible magnitude of a quantity, per SI unit of the field: no track,
+#: vehicle or load is beyond these, and below them no product the model forms
+#: overflows. A field may set its own (``Q(..., limit=...)``).
+PLAUSIBLE = {
+    "m": 1e5,            # 100 km: positions, lengths, distances
+    "m^2": 10.0,         # section areas (60E1: 76.7 cm^2)
+    "m^4": 10.0,         # second moments of area (60E1: 3038 cm^4)
+    "kg": 1e7,           # 10,000 t
+    "kg/m": 1e5,         # mass per length (a crossing: 110 kg/m)
+    "kg/m^3": 1e5,       # density
+    "kg*m^2": 1e10,      # inertias (a car body in pitch: 1e6)
+    "N": 1e9,            # forces (an axle load: 2e5)
+    FORCE_OR_MASS: 1e9,
+    "N/m": 1e12,         # stiffnesses: 10^6 kN/mm, 1000 times the stiffest pad
+    "N*s/m": 1e10,       # viscous damping
+    "N*m": 1e13,         # roll stiffness (the adjacent track: 4.8e8)
+    "N/m^2": 1e18,       # moduli; models use 1e15-1e16 for "rigid"
+    "Pa": 1e18,
+    "m/s": 1e3,          # speeds (the rail speed record: 160 m/s)
+    "m/s^2": 1e6,
+    "s": 1e6,            # times and windows
+    "Hz": 1e9,           # frequencies
+    "1/s": 1e9,
+    "rad": 10.0,         # angles
+    "1": 1e9,            # factors, ratios, loss factors
+}
+
+#: Smallest plausible non-zero magnitude: below it a value is a subnormal float or
+#: a typing mistake, not a physical value (1e-30 m is far below an atom).
+SMALLEST = 1e-30
+
+# Words for the dimension of each field unit, for the messages.
+_WHAT = {
+    "m": "length", "m^2": "area", "m^4": "second moment of area", "kg": "mass", "kg/m": "mass per length",
+    "kg/m^3": "density", "kg*m^2": "moment of inertia", "N": "force", FORCE_OR_MASS: "force",
+    "N/m": "stiffness", "N*s/m": "damping coefficient", "N*m": "moment stiffness", "N/m^2": "modulus",
+    "Pa": "modulus or stress", "m/s": "speed", "m/s^2": "acceleration", "s": "time", "Hz": "frequency",
+    "1/s": "rate", "rad": "angle", "1": "dimensionless number",
+}
+
+
+def excerpt(value: Any, limit: int = 40) -> str:
+    """``repr(value)`` cut to about ``limit`` characters, for messages: a value from
+    a file is never quoted whole."""
+    try:
+        text = repr(value[: limit + 1] if isinstance(value, str) else value)
+    except ValueError:  # an integer too long to convert to text
+        return "a number too large to show"
+    return text if len(text) <= limit + 2 else text[:limit] + "..."
+
+
+def _unit_tokens(unit: str) -> list[tuple[str, str]] | None:
+    tokens, pos = [], 0
+    while pos < len(unit):
+        match = _UNIT_TOKEN.match(unit, pos)
+        if match is None or match.end() == pos:
+            return tokens if unit[pos:].strip() == "" else None
+        tokens.append((match.lastgroup, match[match.lastgroup]))
+        pos = match.end()
+    return tokens
+
+
+def _check_unit_expression(unit: str) -> bool:
+    """True if ``unit`` is safe to hand to pint: short; unit names, * / and up to
+    three levels of brackets; numbers only as one small exponent after ** or ^
+    (optionally signed or bracketed, never chained) or as the 1 of "1/s"."""
+    tokens = _unit_tokens(unit) if len(unit) <= MAX_UNIT_CHARS else None
+    if tokens is None:
+        return False
+    depth, previous, i = 0, None, 0
+    while i < len(tokens):
+        kind, text = tokens[i]
+        if kind == "power":
+            if previous not in ("name", "super", ")"):
+                return False
+            j = i + 1
+            bracket = tokens[j:j + 1] == [("op", "(")]
+            j += bracket
+            j += tokens[j:j + 1] != [] and tokens[j][0] == "sign"
+            if j >= len(tokens) or tokens[j][0] != "number" or float(tokens[j][1]) > MAX_UNIT_EXPONENT:
+                return False
+            j += 1
+            if bracket:
+                if tokens[j:j + 1] != [("op", ")")]:
+                    return False
+                j += 1
+            if j < len(tokens) and tokens[j][0] in ("power", "super", "number"):
+                return False  # a chained power
+            i, previous = j, "exponent"
+            continue
+        if kind == "number":
+            if not (float(text) == 1 and previous in (None, "(")):
+                return False  # a scaling factor, which pint refuses anyway
+        elif kind == "sign":
+            return False
+        elif kind == "super" and previous not in ("name", ")"):
+            return False
+        elif kind == "op" and text == "(":
+            depth += 1
+            if depth > 3:
+                return False
+        elif kind == "op" and text == ")":
+            depth -= 1
+            if depth < 0:
+                return False
+        previous = text if kind == "op" else kind
+        i += 1
+    return depth == 0
+
+
+@functools.lru_cache(maxsize=512)
+def _parse_units(unit: str):
+    """pint units of a checked expression (parsing costs ~0.2 ms; scenarios repeat units)."""
+    return _registry().parse_units(unit)
+
 
 @functools.cache
 def _registry() -> pint.UnitRegistry:
@@ -127,7 +258,24 @@ def _describe(dimensionality: Any) -> str:
 
 def _finite(number: float, value: Any, dimension: str) -> float:
     if not math.isfinite(number):
-        raise ValueError(f"{_expected(dimension)}, got {value!r} which is not a finite number")
+        raise ValueError(f"{_expected(dimension)}, got {excerpt(value)} which is not a finite number")
+    return number
+
+
+def _plausible(number: float, value: Any, dimension: str, limit: float | None = None) -> float:
+    """``number`` (SI) if finite and of a plausible size for ``dimension``, else ValueError."""
+    shown = excerpt(value)
+    unit = "N" if dimension == FORCE_OR_MASS else dimension
+    if not math.isfinite(number):
+        raise ValueError(f"{_expected(dimension)}, got {shown}, which is not finite in {unit}")
+    bound = PLAUSIBLE.get(dimension) if limit is None else limit
+    what = _WHAT.get(dimension, "value")
+    if bound is not None and abs(number) > bound:
+        si = "" if isinstance(value, numbers.Real) else f" ({number:.3g} {unit})"
+        raise ValueError(f"{shown}{si} is not a plausible {what}: its size must be at most {bound:g} {unit}")
+    if number != 0 and abs(number) < SMALLEST:
+        raise ValueError(f"{shown} is too small to be a {what}: a non-zero value must be at least "
+                         f"{SMALLEST:g} {unit} in size (or give 0)")
     return number
 
 
@@ -137,7 +285,7 @@ def _angular(units: Any) -> bool:
                          "revolutions_per_second", "arcminute", "arcsecond"})
 
 
-def to_si(value: Any, dimension: str) -> float:
+def to_si(value: Any, dimension: str, limit: float | None = None) -> float:
     """Convert a number or a quantity string to a float in SI units.
 
     ``value`` is either a real number, taken to be in SI already and returned
@@ -156,19 +304,34 @@ def to_si(value: Any, dimension: str) -> float:
     or a mass such as an axle load ``"24 t"``, returned as its weight in N
     using standard gravity g = 9.80665 m/s^2; a plain number is taken as N.
 
+    The result must be finite, and for the field units of :data:`PLAUSIBLE` at
+    most that size (``limit`` instead, if given) and, unless 0, at least
+    :data:`SMALLEST`: ``"1e308 kN/mm"`` overflows to inf in N/m and is refused.
+    Unit expressions are checked before pint sees them (short, small exponents).
+
     Raises ``ValueError`` for a boolean, a non-finite number (NaN, inf), a
-    string that cannot be read as a quantity, or a unit of another dimension.
+    string that cannot be read as a quantity, a unit of another dimension, or an
+    implausible size.
     """
+    return _plausible(_to_si(value, dimension), value, dimension, limit)
+
+
+def _to_si(value: Any, dimension: str) -> float:
     # bool is a numbers.Real, but `true` in YAML is never meant as 1 N/m.
     if isinstance(value, bool):
         raise ValueError(f"{_expected(dimension)}, got the boolean {value!r}")
     if isinstance(value, numbers.Real):
-        return _finite(float(value), value, dimension)
+        try:
+            return _finite(float(value), value, dimension)
+        except OverflowError:  # an integer beyond the float range
+            raise ValueError(f"{_expected(dimension)}, got {excerpt(value)} which is not a finite number") from None
     if value is None:
         # YAML reads a key with nothing after the colon as null.
         raise ValueError(f"{_expected(dimension)}, got an empty value")
     if not isinstance(value, str):
         raise ValueError(f"{_expected(dimension)}, got a {type(value).__name__}")
+    if len(value) > MAX_QUANTITY_CHARS:
+        raise ValueError(f"{_expected(dimension)}, got a string of {len(value)} characters ({excerpt(value, 20)})")
 
     # Bare numbers skip the registry; this also covers YAML's "1e8", which
     # YAML 1.1 (and so PyYAML) reads as a string because it has no dot.
@@ -180,36 +343,43 @@ def to_si(value: Any, dimension: str) -> float:
         return _finite(number, value, dimension)
 
     match = _QUANTITY_RE.fullmatch(value)
-    unreadable = f"cannot read {value!r} as a quantity"
+    unreadable = f"cannot read {excerpt(value)} as a quantity"
     if dimension in _EXAMPLES:
         unreadable += f" (write a number and a unit, e.g. '{_EXAMPLES[dimension]}')"
-    if match is None:
+    if match is None or not _check_unit_expression(match["unit"]):
         raise ValueError(unreadable)
 
     registry = _registry()
     try:
-        units = registry.parse_units(match["unit"])
+        units = _parse_units(match["unit"])
     # pint's parser reports bad input through assorted exception types
     # (UndefinedUnitError, AssertionError, TokenError, ValueError, ...).
     except Exception:
         raise ValueError(unreadable) from None
-    quantity = registry.Quantity(float(match["number"]), units)
+    number = float(match["number"])
+    if not math.isfinite(number):
+        raise ValueError(f"{_expected(dimension)}, got {excerpt(value)} which is not a finite number")
+    quantity = registry.Quantity(number, units)
 
-    if dimension == FORCE_OR_MASS:
-        if quantity.check("[force]"):
-            return float(quantity.to("N").magnitude)
-        if quantity.check("[mass]"):
-            return float(quantity.to("kg").magnitude) * STANDARD_GRAVITY
-    else:
-        target = registry.parse_units(dimension)
-        if dimension in ("Hz", "1/s") and _angular(units):
-            # pint takes radians and cycles as dimensionless, so "100 rad/s" would
-            # silently become 100 Hz: refuse it rather than guess.
-            raise ValueError(f"{_expected(dimension)}, got {value!r}: radians, cycles and revolutions per "
-                             "second cannot be told apart by unit, give the frequency in Hz (f = omega / 2 pi)")
-        if quantity.dimensionality == target.dimensionality:
-            return float(quantity.to(target).magnitude)
-    raise ValueError(f"{_expected(dimension)}, got {value!r} which is {_describe(quantity.dimensionality)}")
+    try:
+        if dimension == FORCE_OR_MASS:
+            if quantity.check("[force]"):
+                return float(quantity.to("N").magnitude)
+            if quantity.check("[mass]"):
+                return float(quantity.to("kg").magnitude) * STANDARD_GRAVITY
+        else:
+            target = _parse_units(dimension)
+            if dimension in ("Hz", "1/s") and _angular(units):
+                # pint takes radians and cycles as dimensionless, so "100 rad/s" would
+                # silently become 100 Hz: refuse it rather than guess.
+                raise ValueError(f"{_expected(dimension)}, got {excerpt(value)}: radians, cycles and revolutions "
+                                 "per second cannot be told apart by unit, give the frequency in Hz "
+                                 "(f = omega / 2 pi)")
+            if quantity.dimensionality == target.dimensionality:
+                return float(quantity.to(target).magnitude)
+    except (OverflowError, ZeroDivisionError, ArithmeticError):
+        raise ValueError(f"{_expected(dimension)}, got {excerpt(value)} which is not finite in SI units") from None
+    raise ValueError(f"{_expected(dimension)}, got {excerpt(value)} which is {_describe(quantity.dimensionality)}")
 
 
 def Q(
@@ -220,6 +390,7 @@ def Q(
     le: float | None = None,
     lt: float | None = None,
     description: str = "",
+    limit: float | None = None,
 ) -> Any:
     """A pydantic field type for a quantity stored as a float in SI ``unit``.
 
@@ -233,13 +404,17 @@ def Q(
     The result is an ``Annotated`` type, so it works as a field annotation,
     inside containers (``list[Q("kg", gt=0)]``) and in unions
     (``Q("m") | None``).
+
+    Every value must be finite and of a plausible size after conversion (see
+    :func:`to_si`); ``limit`` replaces the largest plausible magnitude of the
+    unit's dimension (:data:`PLAUSIBLE`) for this field.
     """
     si_unit = "N" if unit == FORCE_OR_MASS else unit
     label = f"[{si_unit}] {description}".rstrip()
 
     def convert(value: Any) -> float:
         try:
-            return to_si(value, unit)
+            return to_si(value, unit, limit)
         except ValueError as exc:
             # A custom error keeps the message free of pydantic's
             # "Value error, " prefix; passing it as context stops braces in
@@ -267,9 +442,10 @@ def in_unit_of(value: Any, reference: Any) -> tuple[float, str]:
             raise ValueError(f"cannot read {v!r} as a quantity")
         if isinstance(v, numbers.Real):
             return float(v), ""
-        match = _QUANTITY_RE.fullmatch(str(v))
-        if match is None:
-            raise ValueError(f"cannot read {v!r} as a quantity")
+        text = str(v)
+        match = _QUANTITY_RE.fullmatch(text) if len(text) <= MAX_QUANTITY_CHARS else None
+        if match is None or not _check_unit_expression(match["unit"]):
+            raise ValueError(f"cannot read {excerpt(v)} as a quantity")
         return float(match["number"]), match["unit"]
 
     ref_mag, ref_unit = parse(reference)
@@ -278,7 +454,7 @@ def in_unit_of(value: Any, reference: Any) -> tuple[float, str]:
         return mag, ref_unit
     registry = _registry()
     try:
-        q = registry.Quantity(mag, registry.parse_units(unit or "dimensionless"))
-        return float(q.to(registry.parse_units(ref_unit or "dimensionless")).magnitude), ref_unit
+        q = registry.Quantity(mag, _parse_units(unit or "dimensionless"))
+        return float(q.to(_parse_units(ref_unit or "dimensionless")).magnitude), ref_unit
     except Exception:
-        raise ValueError(f"{value!r} and {reference!r} are not in compatible units") from None
+        raise ValueError(f"{excerpt(value)} and {excerpt(reference)} are not in compatible units") from None

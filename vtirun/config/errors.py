@@ -23,11 +23,18 @@ from typing import TYPE_CHECKING, Any
 
 import pydantic
 from vtirun.errors import InputError
+from vtirun.units import excerpt
+
+# Longest message and longest key shown in a problem: the message of a problem
+# may quote input (a key, a value), which is cut to a short excerpt; this is the
+# last guard, since problems are also stored in study files that people share.
+MAX_MESSAGE_CHARS = 600
+MAX_KEY_CHARS = 40
 
 if TYPE_CHECKING:
     from vtirun.config.yamlsource import YamlSource
 
-__all__ = ["Path", "Problem", "ScenarioError", "format_path", "from_validation_error", "line_of"]
+__all__ = ["Path", "Problem", "ScenarioError", "excerpt", "format_path", "from_validation_error", "line_of"]
 
 Path = tuple[str | int, ...]
 
@@ -38,7 +45,11 @@ def format_path(path: Path) -> str:
         return "(top level)"
     text = ""
     for entry in path:
-        text += f"[{entry}]" if isinstance(entry, int) else f".{entry}"
+        if isinstance(entry, int):
+            text += f"[{entry}]" if abs(entry) < 10**12 else "[...]"
+        else:
+            entry = str(entry)
+            text += f".{entry}" if len(entry) <= MAX_KEY_CHARS else f".{entry[:MAX_KEY_CHARS]}..."
     return text.removeprefix(".")
 
 
@@ -61,7 +72,10 @@ class Problem:
         where = self.file if self.file is not None else "<string>"
         if self.line is not None:
             where += f":{self.line}"
-        return f"{where}: {format_path(self.path)}: {self.message}"
+        message = self.message
+        if len(message) > MAX_MESSAGE_CHARS:
+            message = message[:MAX_MESSAGE_CHARS - 3] + "..."
+        return f"{where}: {format_path(self.path)}: {message}"
 
 
 class ScenarioError(InputError):
@@ -75,8 +89,14 @@ class ScenarioError(InputError):
         # pickled, e.g. to come back from a joblib worker process.
         super().__init__(self.problems)
 
+    #: most problems shown; a file with thousands of bad lines gives one screenful
+    MAX_SHOWN = 50
+
     def __str__(self) -> str:
-        return "\n".join(str(problem) for problem in self.problems)
+        shown = [str(problem) for problem in self.problems[: self.MAX_SHOWN]]
+        if len(self.problems) > self.MAX_SHOWN:
+            shown.append(f"... and {len(self.problems) - self.MAX_SHOWN} more problems")
+        return "\n".join(shown)
 
 
 def from_validation_error(
@@ -101,7 +121,13 @@ def from_validation_error(
     the spelling fixes both.
     """
     data = source.data
-    drafts = [_draft(_key_path(error, data), error) for error in exc.errors(include_url=False)]
+    errors = exc.errors(include_url=False)
+    # a value that fails one member of a union (Q | list[Q]) also fails the others as
+    # "should be a valid list": that says nothing when a specific problem is known
+    paths = [_key_path(error, data) for error in errors]
+    specific = {path for path, error in zip(paths, errors) if error["type"] not in _CONTAINER_TYPES}
+    drafts = [_draft(path, error) for path, error in zip(paths, errors)
+              if not (error["type"] in _CONTAINER_TYPES and path in specific)]
 
     missing: dict[Path, set[str | int]] = {}
     for path, _, kind in drafts:
@@ -115,7 +141,7 @@ def from_validation_error(
         parent, key = path[:-1], path[-1]
         candidates = missing.get(parent, set()) | _accepted_keys(model, parent)
         candidates -= set(_node(data, parent))
-        guess = difflib.get_close_matches(str(key), sorted(map(str, candidates)), n=1)
+        guess = difflib.get_close_matches(str(key)[:100], sorted(map(str, candidates)), n=1)
         if guess:
             drafts[index] = (path, f"{message} (did you mean {guess[0]!r}?)", kind)
             suggested.add(parent + (guess[0],))
@@ -133,6 +159,9 @@ def from_validation_error(
     # one the user reads and fixes in.
     problems.sort(key=lambda problem: (problem.line is None, problem.line or 0))
     return ScenarioError(problems)
+
+
+_CONTAINER_TYPES = {"list_type", "dict_type", "tuple_type", "set_type", "model_type", "model_attributes_type"}
 
 
 def _key_path(error: Any, data: Any) -> Path:
@@ -165,9 +194,9 @@ def _draft(path: Path, error: Any) -> tuple[Path, str, str]:
     """Path, short message and kind ("missing", "unknown" or "other") of one error."""
     kind, ctx = error["type"], error.get("ctx") or {}
     if kind == "missing":
-        return path, f"missing required key {path[-1]!r}", "missing"
+        return path, f"missing required key {excerpt(path[-1])}", "missing"
     if kind == "extra_forbidden":
-        return path, f"unknown key {path[-1]!r}", "unknown"
+        return path, f"unknown key {excerpt(path[-1])}", "unknown"
 
     # The discriminator is quoted when it is a plain key; a callable one is
     # given by name and there is no key to point at.
@@ -177,7 +206,7 @@ def _draft(path: Path, error: Any) -> tuple[Path, str, str]:
         return path + (tag_key,), f"missing required key {tag_key!r}", "missing"
     if kind == "union_tag_invalid" and tag_key is not None:
         expected = ctx["expected_tags"]
-        message = f"unknown {tag_key} {ctx['tag']!r}"
+        message = f"unknown {tag_key} {excerpt(ctx['tag'])}"
         guess = difflib.get_close_matches(str(ctx["tag"]), re.findall(r"'([^']*)'", expected), n=1)
         if guess:
             message += f" (did you mean {guess[0]!r}?)"

@@ -10,16 +10,98 @@ must start on the track, the time step must resolve the contact) live in
 
 from __future__ import annotations
 
+import contextvars
 import math
+import numbers
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, model_validator
 
-from vtirun.units import FORCE_OR_MASS, Q
+from vtirun.config import limits as _limits
+from vtirun.units import FORCE_OR_MASS, Q, excerpt
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # allow_inf_nan: a plain float field (gamma, tolerance, traffic) refuses NaN and inf
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
+
+
+# The limits of the scenario being validated (set by Scenario's wrap validator from
+# its raw `limits:` block), so that nested models check sizes against them.
+_CURRENT_LIMITS: contextvars.ContextVar[dict | None] = contextvars.ContextVar("vtirun_limits", default=None)
+
+
+def current_limits() -> dict:
+    """The effective limits (vtirun.config.limits) of the scenario being validated."""
+    return _CURRENT_LIMITS.get() or _limits.resolve()
+
+
+#: largest whole number a count or index may be (larger ones cannot even be shown as a float)
+BIG_INT = 10**15
+
+
+def _over(name: str, count: int, what: str) -> str | None:
+    """A message if ``count`` exceeds the limit ``name``, else None."""
+    limit = current_limits()[name]
+    if count > limit:
+        return (f"{float(count):.4g} {what} is more than the limit of {limit:.4g} ({_limits.how_to_raise(name)})")
+    return None
+
+
+class Limits(Strict):
+    """Size limits of this file (see vtirun.config.limits and the README's "Input limits"):
+    each raises (or lowers) the default, or the value of the VTIRUN_LIMITS environment variable."""
+
+    list_length: int | None = Field(None, ge=1, le=BIG_INT, description="items in any one list")
+    yaml_values: int | None = Field(None, ge=1, le=BIG_INT, description="values in the YAML document, aliases expanded")
+    file_mb: float | None = Field(None, gt=0, le=1e6, description="[MB] size of a data file the scenario names")
+    sleepers: int | None = Field(None, ge=1, le=BIG_INT)
+    wheelsets: int | None = Field(None, ge=1, le=BIG_INT)
+    dofs: int | None = Field(None, ge=1, le=BIG_INT, description="degrees of freedom of the track model")
+    steps: int | None = Field(None, ge=1, le=BIG_INT, description="time steps of a run")
+    history_values: int | None = Field(None, ge=1, le=BIG_INT, description="values of each stored sleeper-end history")
+    table_points: int | None = Field(None, ge=1, le=BIG_INT, description="points of the 3-D contact table")
+    slices: int | None = Field(None, ge=1, le=BIG_INT, description="slices of a crossing, measured or designed")
+    frequencies: int | None = Field(None, ge=1, le=BIG_INT, description="frequencies of a receptance curve")
+    cases: int | None = Field(None, ge=1, le=BIG_INT, description="cases of a sweep, even with --yes")
+
+
+def _walk_sizes(data: Any, limits: dict) -> None:
+    """Refuse data (given from Python, or substituted by a sweep) with a list longer
+    than list_length or more than yaml_values values: a YAML file is checked so
+    already, with lines, as it is read (vtirun.config.yamlsource)."""
+    count, stack = 0, [((), data)]
+    while stack:
+        path, node = stack.pop()
+        count += 1
+        if count > limits["yaml_values"]:
+            raise ValueError(f"the scenario holds more than {limits['yaml_values']:.4g} values "
+                             f"({_limits.how_to_raise('yaml_values')})")
+        if len(path) > limits["yaml_depth"]:
+            raise ValueError(f"the scenario nests deeper than {limits['yaml_depth']:.4g} levels")
+        if isinstance(node, (list, tuple)):
+            if len(node) > limits["list_length"]:
+                where = ".".join(map(str, path))[:80] or "(top level)"
+                raise ValueError(f"{where}: a list of {len(node)} items is longer than the limit of "
+                                 f"{limits['list_length']:.4g} ({_limits.how_to_raise('list_length')})")
+            stack.extend((path + (i,), v) for i, v in enumerate(node))
+        elif isinstance(node, Mapping):
+            stack.extend((path + (k,), v) for k, v in node.items())
+
+
+def _finite_data(value):
+    """Refuse NaN and inf anywhere in free-form data (law coefficients)."""
+    stack = [value]
+    while stack:
+        v = stack.pop()
+        if isinstance(v, numbers.Real) and not isinstance(v, bool) and not math.isfinite(float(v)):
+            raise ValueError(f"{v!r} is not a finite number")
+        if isinstance(v, Mapping):
+            stack.extend(v.values())
+        elif isinstance(v, (list, tuple)):
+            stack.extend(v)
+    return value
 
 
 def _shorthand(value):
@@ -173,12 +255,16 @@ class AdjacentTrack(Strict):
     roll_stiffness: Q("N*m", ge=0) | list[Q("N*m", ge=0)] = 0.0
 
 
+#: closest sleeper centres [m] (bearers of a crossing panel: about 0.6 m; a sleeper is ~0.25 m wide)
+MIN_SLEEPER_SPACING = 0.05
+
+
 class Sleepers(Strict):
     """Sleepers and bearers: uniform spacing or explicit positions; per-sleeper
     values as a scalar or a list (long bearers may differ)."""
 
     spacing: Q("m", gt=0) | None = None
-    count: int | None = Field(None, ge=3)
+    count: int | None = Field(None, ge=3, le=BIG_INT)
     first: Q("m") = 0.0
     positions: list[Q("m")] | None = None
     mass: Q("kg", gt=0) | list[Q("kg", gt=0)]
@@ -212,6 +298,14 @@ class Sleepers(Strict):
                 raise ValueError("at least 3 sleepers are needed")
             if any(b <= a for a, b in zip(self.positions, self.positions[1:])):
                 raise ValueError("sleeper positions must increase strictly")
+        too_many = _over("sleepers", self.count if self.positions is None else len(self.positions), "sleepers")
+        if too_many:
+            raise ValueError(too_many)
+        closest = self.spacing if self.positions is None else min(b - a for a, b in zip(self.positions,
+                                                                                       self.positions[1:]))
+        if closest < MIN_SLEEPER_SPACING:
+            raise ValueError(f"sleepers {closest:.3g} m apart: a sleeper is wider than that (at least "
+                             f"{MIN_SLEEPER_SPACING:g} m between centres)")
         return self
 
 
@@ -226,7 +320,7 @@ class LateralTrackbed(Strict):
     """Lateral spring-damper between each sleeper and the ground (both ends together)."""
 
     stiffness: Stiffness
-    damping: Viscous = 0.0
+    damping: Viscous = Field(0.0, validate_default=True)  # validated: the shorthand 0.0 becomes a value
 
 
 class TrackbedSide(Strict):
@@ -237,7 +331,7 @@ class TrackbedSide(Strict):
 class Void(Strict):
     """A hanging sleeper end: a gap [m] between it and the ballast at rest."""
 
-    sleeper: int = Field(ge=0, description="sleeper index, 0 at the first sleeper")
+    sleeper: int = Field(ge=0, le=BIG_INT, description="sleeper index, 0 at the first sleeper")
     side: Literal["cess", "six_foot", "both"] = "both"
     gap: Q("m", ge=0)
 
@@ -315,7 +409,8 @@ class Wheelset(Strict):
     mass: Q("kg", gt=0, description="unsprung mass")
     roll_inertia: Q("kg*m^2", gt=0) = 700.0
     yaw_inertia: Q("kg*m^2", gt=0) = 700.0
-    lateral_start: Q("m", description="profile contact: lateral displacement at t = 0 (right positive)") = 0.0
+    lateral_start: Q("m", description="profile contact: lateral displacement at t = 0 (right positive); "
+                      "within the contact table's +- contact.lateral_range", limit=1.0) = 0.0
 
 
 class Suspension(Strict):
@@ -334,7 +429,7 @@ class Bogie(Strict):
     roll_inertia: Q("kg*m^2", gt=0) = 1500.0
     pitch_inertia: Q("kg*m^2", gt=0) = 2000.0
     yaw_inertia: Q("kg*m^2", gt=0) = 2000.0
-    wheelsets: list[int] = Field(min_length=1)
+    wheelsets: list[Annotated[int, Field(ge=-BIG_INT, le=BIG_INT)]] = Field(min_length=1)
     primary: Suspension
 
 
@@ -360,6 +455,9 @@ class Vehicle(Strict):
     @model_validator(mode="after")
     def _topology(self):
         n = len(self.wheelsets)
+        too_many = _over("wheelsets", n, "wheelsets")
+        if too_many:
+            raise ValueError(too_many)
         seen: list[int] = []
         for b in self.bogies:
             for i in b.wheelsets:
@@ -446,7 +544,7 @@ def _as_list(value):
 
 
 class Solver(Strict):
-    time_step: Q("s", gt=0) = 2e-5
+    time_step: Q("s", ge=1e-9, description="at least 1 ns (the contact needs about 5e-5 s)") = 2e-5
     distance: Q("m", gt=0, description="distance the vehicle travels") | None = None
     duration: Q("s", gt=0, description="simulated time, instead of a distance") | None = None
     gamma: float = Field(0.5, ge=0, le=1, description="Newmark gamma (the thesis's alpha)")
@@ -460,7 +558,7 @@ class Solver(Strict):
                                       "impact event or half the run; 0 turns the ramp off") | None = None
     elements_per_bay: int = Field(4, ge=1, le=32)
     tolerance: float = Field(1e-6, gt=0, lt=1e-2, description="contact force convergence, relative to the static wheel load")
-    max_iterations: int = Field(50, ge=1)
+    max_iterations: int = Field(50, ge=1, le=10_000)
 
     @model_validator(mode="after")
     def _length(self):
@@ -476,7 +574,7 @@ class Solver(Strict):
 
 class Output(Strict):
     histories: bool = True
-    decimation: int = Field(10, ge=1, description="store every n-th step of the sleeper and pad histories")
+    decimation: int = Field(10, ge=1, le=BIG_INT, description="store every n-th step of the sleeper and pad histories")
     filter_cutoff: Q("Hz", gt=0, description="low-pass cut-off for P2") = 280.0
     p1_window: Q("s", gt=0, description="P1 is the raw force peak within this time after the event") = 2.5e-3
     p2_window: Q("s", gt=0, description="P2 is the filtered force peak within this time after the event") = 12e-3
@@ -490,12 +588,27 @@ class ProfileFile(Strict):
 class CrossingDesignSpec(Strict):
     """A parametric crossing (vtirun.profiles.CrossingDesign); defaults: a UK 1:9.25 cast crossing."""
 
-    n: float | str = 9.25
-    topping: Q("m", ge=0, description="nose top below the wing rail at the tip") = 0.004
-    topping_length: Q("m", gt=0) = 0.5
-    wing_rise: Q("m", ge=0, description="0 by default: a raised, uncanted wing rail meets the S1002 field-side edge") = 0.0
-    flangeway: Q("m", gt=0) = 0.041
-    nose_tip: Q("m") = 0.12
+    n: float | str = Field(9.25, description="crossing angle 1:n, 1 < n <= 100 (a number, or '1:9.25')")
+    topping: Q("m", ge=0, le=0.05, description="nose top below the wing rail at the tip") = 0.004
+    topping_length: Q("m", gt=0, le=5.0) = 0.5
+    wing_rise: Q("m", ge=0, le=0.05, description="0 by default: a raised, uncanted wing rail meets the S1002 "
+                 "field-side edge") = 0.0
+    flangeway: Q("m", gt=0, le=0.2) = 0.041
+    nose_tip: Q("m", limit=100.0) = 0.12
+
+    @model_validator(mode="after")
+    def _angle(self):
+        from vtirun.profiles.polyline import parse_inclination  # light: numpy and the profile class
+
+        try:
+            if isinstance(self.n, str) and ":" not in self.n:
+                raise ValueError
+            n = 1.0 / parse_inclination(self.n) if isinstance(self.n, str) else float(self.n)
+        except (ValueError, ZeroDivisionError):
+            raise ValueError(f"n = {excerpt(self.n)}: give the crossing angle 1:n as a number or '1:N'") from None
+        if not 1.0 < n <= 100.0:
+            raise ValueError(f"n = {excerpt(self.n)}: the crossing angle 1:n needs 1 < n <= 100")
+        return self
 
 
 class CrossingSpec(Strict):
@@ -530,14 +643,31 @@ class Contact(Strict):
     gauge: Q("m", gt=0, description="track gauge between the gauge faces, 14 mm below the rail top") = 1.435
     back_to_back: Q("m", gt=0) = 1.360
     friction: Q("1", gt=0, le=2) = 0.4
-    lateral_range: Q("m", gt=0, description="the contact table covers +- this lateral displacement") = 0.015
-    lateral_step: Q("m", gt=0) = 2.5e-4
+    lateral_range: Q("m", gt=0, le=0.1, description="the contact table covers +- this lateral displacement") = 0.015
+    lateral_step: Q("m", gt=0, le=0.01) = 2.5e-4
     two_point: bool = False
-    curvature_window: Q("m", ge=0, description="Hertz curvatures averaged over +- this around the contact "
-                        "point (0: at the point)") = 3e-3
+    curvature_window: Q("m", ge=0, le=0.05, description="Hertz curvatures averaged over +- this around the "
+                        "contact point (0: at the point)") = 3e-3
     crossing: CrossingSpec | None = None
     shear_yield: Q("Pa", gt=0, description="rail yield stress in pure shear, for the surface fatigue index "
                    "(thesis Table 10.1: 280 MPa for a 280 HB manganese crossing)") = 280e6
+
+    @model_validator(mode="after")
+    def _layout(self):
+        from vtirun.profiles.polyline import parse_inclination
+
+        try:
+            slope = parse_inclination(self.inclination)
+        except ValueError as exc:
+            raise ValueError(str(exc)) from None
+        if not abs(slope) < 0.2:
+            raise ValueError(f"inclination {excerpt(self.inclination)}: a rail inclination is at most 1:5")
+        if self.back_to_back >= self.gauge:
+            raise ValueError(f"back_to_back {self.back_to_back:g} m must be less than the gauge {self.gauge:g} m")
+        if self.lateral_step > self.lateral_range:
+            raise ValueError(f"lateral_step {self.lateral_step:g} m is more than the lateral_range "
+                             f"{self.lateral_range:g} m")
+        return self
 
 
 class PowerProduct(Strict):
@@ -552,7 +682,7 @@ class Law(Strict):
     user-defined power product (then ``name`` is free)."""
 
     name: str
-    coefficients: dict[str, Any] = {}
+    coefficients: Annotated[dict[str, Any], AfterValidator(_finite_data)] = {}
     power_product: PowerProduct | None = None
 
 
@@ -560,9 +690,9 @@ class TrafficItem(Strict):
     """Axle passes of the modelled vehicle: trains per day x axles per train, or
     tonnage per year with the axle load it is carried on."""
 
-    trains_per_day: float | None = Field(None, ge=0)
-    axles_per_train: int | None = Field(None, ge=1)
-    mgt_per_year: float | None = Field(None, ge=0, description="million gross tonnes per year")
+    trains_per_day: float | None = Field(None, ge=0, le=1e5)
+    axles_per_train: int | None = Field(None, ge=1, le=10_000)
+    mgt_per_year: float | None = Field(None, ge=0, le=1e4, description="million gross tonnes per year")
     axle_load: Q(FORCE_OR_MASS, gt=0, description="axle load the tonnage is carried on") | None = None
 
     @model_validator(mode="after")
@@ -589,11 +719,11 @@ class Tamping(Strict):
 class LongTerm(Strict):
     """The iterative long-term loop (Fig. 3.20): blocks of passes until the target."""
 
-    target_mgt: float | None = Field(None, gt=0)
-    target_days: float | None = Field(None, gt=0)
-    first_block_mgt: float = Field(1.0, gt=0, description="tonnage of the first block")
+    target_mgt: float | None = Field(None, gt=0, le=1e6)
+    target_days: float | None = Field(None, gt=0, le=1e6)
+    first_block_mgt: float = Field(1.0, gt=0, le=1e6, description="tonnage of the first block")
     max_increment: Q("m", gt=0, description="cap on the largest settlement increment of a block") = 0.5e-3
-    growth: float = Field(1.5, ge=1, description="factor by which a block may grow on the next")
+    growth: float = Field(1.5, ge=1, le=100, description="factor by which a block may grow on the next")
     tamping: Tamping | None = None
 
     @model_validator(mode="after")
@@ -620,6 +750,22 @@ class Scenario(Strict):
     solver: Solver
     output: Output = Output()
     settlement: Settlement | None = None
+    limits: Limits = Field(Limits(), description="size limits (vtirun.config.limits), e.g. {steps: 5000000}")
+
+    @model_validator(mode="wrap")
+    @classmethod
+    def _within_limits(cls, data, handler):
+        """Validate with this scenario's limits in effect (nested models read them),
+        after checking the raw data's list lengths and size."""
+        if isinstance(data, Scenario):
+            return handler(data)
+        limits = _limits.peek(data)
+        _walk_sizes(data, limits)
+        token = _CURRENT_LIMITS.set(limits)
+        try:
+            return handler(data)
+        finally:
+            _CURRENT_LIMITS.reset(token)
 
     @model_validator(mode="after")
     def _loaded(self):

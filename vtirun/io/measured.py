@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vtirun.config.errors import Problem, ScenarioError
+from vtirun.config.errors import Problem, ScenarioError, excerpt
+from vtirun.io.text import InputFileError, read_input
 
 SIDES = ("cess", "6ft")
 
@@ -38,17 +40,18 @@ def read_per_end(path: str | Path, column: str, scale: float, n_sleepers: int,
         problems.append(Problem(path, ("measured",), line, message))
 
     try:
-        with open(path, newline="") as fh:
+        with io.StringIO(read_input(path, "measured CSV file"), newline="") as fh:
             numbered = [(n, line) for n, line in enumerate(fh, start=1) if line.strip() and not line.startswith("#")]
-    except OSError as exc:
-        raise ScenarioError([Problem(path, (), None, f"cannot read the file ({exc.strerror or exc})")]) from None
+    except InputFileError as exc:
+        reason = f"{exc.reason} ({exc.detail})" if exc.detail else exc.reason
+        raise ScenarioError([Problem(path, (), exc.line, reason)]) from None
     # lines starting with '#' are comments (e.g. the note that a file is synthetic)
     try:
         reader = csv.DictReader(line for _, line in numbered)
         rows = [(numbered[i + 1][0], row) for i, row in enumerate(reader)]
         header = reader.fieldnames or []
     except csv.Error as exc:
-        raise ScenarioError([Problem(path, (), None, f"not a CSV file ({exc})")]) from None
+        raise ScenarioError([Problem(path, (), None, f"not a CSV file ({str(exc)[:80]})")]) from None
     header_line = numbered[0][0] if numbered else 1
     missing = [c for c in ("sleeper", "side", column) if c not in header]
     if missing:
@@ -60,20 +63,20 @@ def read_per_end(path: str | Path, column: str, scale: float, n_sleepers: int,
         try:
             sleeper = int(row["sleeper"])
         except (TypeError, ValueError):
-            bad(line, f"sleeper {row['sleeper']!r} is not a whole number")
+            bad(line, f"sleeper {excerpt(row['sleeper'])} is not a whole number")
             continue
         if not 0 <= sleeper < n_sleepers:
             bad(line, f"sleeper {sleeper} is not one of the scenario's sleepers 0 to {n_sleepers - 1}")
             continue
         side_text = (row["side"] or "").strip().lower()
         if side_text not in SIDES:
-            bad(line, f"side {row['side']!r} is missing or unknown (cess or 6ft)")
+            bad(line, f"side {excerpt(row['side'])} is missing or unknown (cess or 6ft)")
             continue
         side = SIDES.index(side_text)
         try:
             value = float(row[column])
         except (TypeError, ValueError):
-            bad(line, f"{column} {row[column]!r} is not a number")
+            bad(line, f"{column} {excerpt(row[column])} is not a number")
             continue
         if not math.isfinite(value) or (value < 0 and not allow_negative) or (value == 0 and not allow_zero):
             bad(line, f"{column} {value!r} must be a positive number" if not allow_negative

@@ -79,6 +79,7 @@ interpolates linearly between stations (:func:`vtirun.model.rails.section_field`
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -190,10 +191,11 @@ class Crossing:
         return cls(slices.x, slices.profiles, source=slices.source, **options)
 
     @classmethod
-    def read(cls, path, units: str = "m", **options) -> "Crossing":
+    def read(cls, path, units: str = "m", *, max_slices: float = math.inf, max_mb: float | None = None,
+             **options) -> "Crossing":
         """A Crossing from a CONTACT ``.slcs`` file (:func:`read_slices`; its
-        checks and messages apply), profile files in ``units``."""
-        return cls.from_slices(read_slices(path, units), **options)
+        checks, limits and messages apply), profile files in ``units``."""
+        return cls.from_slices(read_slices(path, units, max_slices=max_slices, max_mb=max_mb), **options)
 
     def __repr__(self) -> str:
         src = f", source={str(self.source)!r}" if self.source else ""

@@ -66,6 +66,25 @@ class ProfileError(InputError, ValueError):
             super().__init__(f"{path}:{line}: {message}")
 
 
+def excerpt(text: str, limit: int = 40) -> str:
+    """A short quote of a line from a file, for messages (never the whole line)."""
+    from vtirun.units import excerpt as _excerpt
+
+    return _excerpt(text, limit)
+
+
+def read_profile_text(path, max_mb: float | None = None) -> str:
+    """The text of a profile or slices file, checked first (a regular UTF-8 text
+    file within the ``file_mb`` limit, or ``max_mb``); ProfileError otherwise."""
+    from vtirun.io.text import InputFileError, read_input
+
+    try:
+        return read_input(path, "profile file", limit_mb=max_mb)
+    except InputFileError as exc:
+        reason = f"{exc.reason} ({exc.detail})" if exc.detail else exc.reason
+        raise ProfileError(reason, exc.path, exc.line) from None
+
+
 def parse_inclination(value) -> float:
     """The slope tan(angle) [-] of an inclination given as ``"1:20"``, ``"1:40"``,
     ``"none"``/``None``/0, or a number that is already the slope (1/20 = 0.05)."""
@@ -77,15 +96,18 @@ def parse_inclination(value) -> float:
             return 0.0
         one, sep, n = text.partition(":")
         try:
-            if sep and float(one) == 1.0 and float(n) > 0.0:
+            if sep and float(one) == 1.0 and float(n) >= 1.0:
                 return 1.0 / float(n)
         except ValueError:
             pass
-        raise ValueError(f"inclination {value!r}: expected '1:N' (e.g. '1:20'), 'none' or a slope")
-    slope = float(value)
+        raise ValueError(f"inclination {excerpt(value)}: expected '1:N' (e.g. '1:20'), 'none' or a slope")
+    try:
+        slope = float(value)
+    except (TypeError, ValueError, OverflowError):
+        slope = math.nan
     if not (math.isfinite(slope) and abs(slope) < 0.2):
         # A slope of 20 is surely meant as 1:20; refuse rather than guess.
-        raise ValueError(f"inclination {value!r}: give the slope (1/20 = 0.05) or '1:20'")
+        raise ValueError(f"inclination {excerpt(value)}: give the slope (1/20 = 0.05) or '1:20'")
     return slope
 
 

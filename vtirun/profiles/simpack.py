@@ -42,6 +42,7 @@ stores wheels descending).
 
 from __future__ import annotations
 
+import io
 import math
 import re
 from pathlib import Path
@@ -49,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from vtirun.profiles.checks import build_profile
-from vtirun.profiles.polyline import ProfileError
+from vtirun.profiles.polyline import ProfileError, excerpt, read_profile_text
 
 SECTIONS = {"header": None, "spline": None, "point": "spline"}  # section -> required parent
 INT_KEYS = {"version", "type", "file.mtime", "mirror.y", "mirror.z", "inversion"}
@@ -80,16 +81,19 @@ def _value(key: str, text: str, path, number):
         if key in REAL_KEYS:
             return float(text)
     except ValueError:
-        raise ProfileError(f"{key} = {text!r} is not a number", path, number) from None
+        raise ProfileError(f"{excerpt(key)} = {excerpt(text.strip())} is not a number", path, number) from None
     return text.strip().strip("'\"")
 
 
-def _parse(path: Path):
-    """(header dict, spline dict, points (n, 2) in user units, line numbers (n,))."""
+def _parse(path: Path, max_mb: float | None = None):
+    """(header dict, spline dict, points (n, 2) in user units, line numbers (n,)).
+
+    Lines of the file are quoted in messages only as short excerpts, and only
+    once the file has shown itself a SIMPACK profile (a ``*.begin`` line)."""
     blocks = {"header": {}, "spline": {}}
     seen, stack, points, lines = set(), [], [], []
     begin_line = None
-    with open(path, encoding="utf-8", errors="replace") as fh:
+    with io.StringIO(read_profile_text(path, max_mb), newline=None) as fh:
         for number, raw in enumerate(fh, start=1):
             text = _strip_comment(raw)
             if not text:
@@ -99,15 +103,15 @@ def _parse(path: Path):
                 name, what = block.groups()
                 if what == "begin":
                     if name not in SECTIONS:
-                        raise ProfileError(f"unsupported SIMPACK section {name!r}", path, number)
+                        raise ProfileError(f"unsupported SIMPACK section {excerpt(name)}", path, number)
                     parent = stack[-1] if stack else None
                     if SECTIONS[name] != parent or name in seen:
-                        raise ProfileError(f"misplaced {text!r}", path, number)
+                        raise ProfileError(f"misplaced {excerpt(text)}", path, number)
                     stack.append(name)
                     seen.add(name)
                     begin_line = number if name == "point" else begin_line
                 elif not stack or stack[-1] != name:
-                    raise ProfileError(f"{text!r} without a matching {name}.begin", path, number)
+                    raise ProfileError(f"{excerpt(text)} without a matching {excerpt(name)}.begin", path, number)
                 else:
                     stack.pop()
                 continue
@@ -117,7 +121,7 @@ def _parse(path: Path):
                 try:
                     values = [float(f) for f in fields]
                 except ValueError:
-                    raise ProfileError(f"not a profile point: {text!r} is not numeric", path, number) from None
+                    raise ProfileError(f"not a profile point: {excerpt(text)} is not numeric", path, number) from None
                 if len(values) not in (2, 3):
                     raise ProfileError(f"not a profile point: {len(values)} columns, expected "
                                        "2 (y z) or 3 (y z weight)", path, number)
@@ -127,8 +131,11 @@ def _parse(path: Path):
                 key, _, val = text.partition("=")
                 key = key.strip()
                 blocks[section][key] = _value(key, val, path, number)
+            elif not seen:  # not (yet) a SIMPACK file: say so without quoting it
+                raise ProfileError("not a SIMPACK profile: the first line that is not a comment is not a "
+                                   "'header.begin' block", path, number)
             else:
-                raise ProfileError(f"not a SIMPACK profile: unexpected line {text!r}", path, number)
+                raise ProfileError(f"not a SIMPACK profile: unexpected line {excerpt(text)}", path, number)
     if stack:
         raise ProfileError(f"{stack[-1]}.begin is never closed by {stack[-1]}.end", path)
     if "header" not in seen or "point" not in seen:
@@ -170,7 +177,7 @@ def _unit(opts: dict, key: str, table: dict, default: float, path) -> float:
     return default
 
 
-def read_simpack(path, name: str | None = None):
+def read_simpack(path, name: str | None = None, *, max_mb: float | None = None):
     """Read a SIMPACK ``.prw`` (wheel) or ``.prr`` (rail) file as a Profile in
     vtirun's local right-hand frame [m] (see the module docstring).
 
@@ -179,7 +186,7 @@ def read_simpack(path, name: str | None = None):
     is not 2 or 3 numbers, or points not monotonic in y after processing.
     """
     path = Path(path)
-    header, opts, pts, lines = _parse(path)
+    header, opts, pts, lines = _parse(path, max_mb)
     kind = _kind(header, path)
     y, z = pts[:, 0], pts[:, 1]
     dist = opts.get("point.dist.min", 0.0)

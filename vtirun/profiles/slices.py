@@ -31,13 +31,15 @@ wheel whose flange is on its -y side.
 
 from __future__ import annotations
 
+import io
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vtirun.profiles.polyline import Profile, ProfileError
+from vtirun.profiles.polyline import Profile, ProfileError, excerpt, read_profile_text
 from vtirun.profiles.text import read_text
 
 KIND_OF_SUFFIX = {".slcs": "rail", ".slcw": "wheel"}
@@ -79,9 +81,9 @@ class SliceSet:
                 f"source={str(self.source)!r})")
 
 
-def _value_lines(path: Path):
+def _value_lines(path: Path, max_mb: float | None = None):
     """(line number, text) of the non-empty lines with ``%`` comments removed."""
-    with open(path, encoding="utf-8", errors="replace") as fh:
+    with io.StringIO(read_profile_text(path, max_mb), newline=None) as fh:
         for number, raw in enumerate(fh, start=1):
             text = raw.split("%", 1)[0].strip()
             if text:
@@ -95,7 +97,8 @@ def _numbers(text: str, count: int, what: str, path, number) -> list[float]:
     except ValueError:
         values = []
     if len(values) < count:
-        raise ProfileError(f"not a slices file: expected {what} here, got {text!r}", path, number)
+        # the header is where a file that is no slices file at all fails: it is not quoted
+        raise ProfileError(f"not a slices file: expected {what} here", path, number)
     return values
 
 
@@ -106,7 +109,7 @@ def _find(folder: Path, name: str) -> Path | None:
     return None
 
 
-def read_slices(path, units: str = "m") -> SliceSet:
+def read_slices(path, units: str = "m", *, max_slices: float = math.inf, max_mb: float | None = None) -> SliceSet:
     """Read a CONTACT slices file and every slice profile it lists.
 
     ``units`` ("m" or "mm") are those of the slice profile files (the UK
@@ -114,11 +117,16 @@ def read_slices(path, units: str = "m") -> SliceSet:
     Raises :class:`ProfileError` naming the slices file and line for a bad
     header, a missing or unreadable slice file, fewer slice lines than NSLC,
     or positions that do not increase; errors inside a slice file name that
-    file and line too.
+    file and line too. NSLC may be at most ``max_slices``, and the slice files
+    together at most ``max_mb`` (default: the ``file_mb`` limit, vtirun.config.limits):
+    the same file may be named by every slice.
     """
+    from vtirun.config import limits
+
     path = Path(path)
     kind = KIND_OF_SUFFIX.get(path.suffix.lower(), "rail")
-    lines = _value_lines(path)
+    budget = (limits.get("file_mb") if max_mb is None else max_mb) * 1e6
+    lines = _value_lines(path, max_mb)
 
     def next_line(what):
         try:
@@ -132,8 +140,11 @@ def read_slices(path, units: str = "m") -> SliceSet:
         raise ProfileError(f"S_SCALE = {s_scale} must be > 0 [mm per position unit]", path, number)
     number, text = next_line("NSLC")
     (nslc,) = _numbers(text, 1, "NSLC (the number of slices)", path, number)
-    if nslc != int(nslc) or nslc < 1:
-        raise ProfileError(f"NSLC = {text!r} must be a positive integer", path, number)
+    if not math.isfinite(nslc) or nslc != int(nslc) or nslc < 1:
+        raise ProfileError(f"NSLC = {excerpt(text)} must be a positive integer", path, number)
+    if nslc > max_slices:
+        raise ProfileError(f"NSLC = {nslc:.4g} slices is more than the limit of {max_slices:.4g} "
+                           f"({limits.how_to_raise('slices')})", path, number)
     number, text = next_line("NFEAT NKINK NACCEL")
     _numbers(text, 1, "NFEAT NKINK NACCEL", path, number)
     number, text = next_line("U_INTPOL")
@@ -145,11 +156,11 @@ def read_slices(path, units: str = "m") -> SliceSet:
         match = _SLICE_LINE.match(text)
         if not match:
             raise ProfileError(f"slice {k + 1}: expected a position and a quoted file name, "
-                               f"got {text!r}", path, number)
+                               f"got {excerpt(text)}", path, number)
         try:
             u = float(match.group(1))
         except ValueError:
-            raise ProfileError(f"slice {k + 1}: position {match.group(1)!r} is not a number",
+            raise ProfileError(f"slice {k + 1}: position {excerpt(match.group(1))} is not a number",
                                path, number) from None
         pos = s_scale * (u + u_offset) * 1e-3
         if x and pos <= x[-1]:
@@ -158,10 +169,19 @@ def read_slices(path, units: str = "m") -> SliceSet:
                                path, number)
         found = _find(path.parent, match.group(3))
         if found is None:
-            raise ProfileError(f"slice {k + 1}: profile file {match.group(3)!r} not found next to "
+            raise ProfileError(f"slice {k + 1}: profile file {excerpt(match.group(3))} not found next to "
                                "the slices file or in its parent folder", path, number)
         try:
-            profiles.append(read_text(found, kind, units))
+            size = found.stat().st_size
+        except (OSError, ValueError):
+            size = 0
+        budget -= size
+        if budget < 0:
+            raise ProfileError(f"slice {k + 1}: the slice files together are larger than the limit of "
+                               f"{(limits.get('file_mb') if max_mb is None else max_mb):g} MB "
+                               f"({limits.how_to_raise('file_mb')})", path, number)
+        try:
+            profiles.append(read_text(found, kind, units, max_mb=max_mb))
         except ProfileError as err:
             raise ProfileError(f"slice {k + 1} (x = {pos:.6g} m): {err}", path, number) from err
         x.append(pos)

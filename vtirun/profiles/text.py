@@ -16,13 +16,14 @@ use the other side or an upward z. Points may come in either y order.
 
 from __future__ import annotations
 
+import io
 import re
 from pathlib import Path
 
 import numpy as np
 
 from vtirun.profiles.checks import build_profile, length_factor
-from vtirun.profiles.polyline import Profile, ProfileError
+from vtirun.profiles.polyline import Profile, ProfileError, excerpt, read_profile_text
 
 _SPLIT = re.compile(r"[\s,;]+")
 
@@ -35,18 +36,20 @@ def _numbers(fields: list[str]) -> list[float] | None:
 
 
 def read_text(path, kind: str, units: str = "mm", *, name: str | None = None,
-              mirror_y: bool = False, z_up: bool = False) -> Profile:
+              mirror_y: bool = False, z_up: bool = False, max_mb: float | None = None) -> Profile:
     """Read a two-column profile file as a ``kind`` ("wheel" or "rail") Profile.
 
     ``units`` ("mm" or "m") are the file's; the result is in metres.
     Raises :class:`ProfileError` naming the file and line for a line that is
-    not two numbers, an empty file, too few points or points not monotonic in y.
+    not two numbers, an empty file, too few points or points not monotonic in y,
+    and for a file that is not a regular UTF-8 text file of at most ``max_mb``
+    (default: the ``file_mb`` limit, vtirun.config.limits).
     """
     path = Path(path)
     scale = length_factor(units, path)
     ys, zs, lines = [], [], []
     header = 0
-    with open(path, encoding="utf-8", errors="replace") as fh:
+    with io.StringIO(read_profile_text(path, max_mb), newline=None) as fh:
         for number, raw in enumerate(fh, start=1):
             fields = [f for f in _SPLIT.split(raw.split("#", 1)[0].strip()) if f]
             if not fields:
@@ -56,7 +59,7 @@ def read_text(path, kind: str, units: str = "mm", *, name: str | None = None,
                 if not ys:
                     header += 1  # a header line before the data
                     continue
-                raise ProfileError(f"not a profile point: {raw.strip()!r} is not numeric", path, number)
+                raise ProfileError(f"not a profile point: {excerpt(raw.strip())} is not numeric", path, number)
             if len(values) != 2:
                 raise ProfileError(f"not a profile point: {len(values)} columns, expected 2 (y z)",
                                    path, number)

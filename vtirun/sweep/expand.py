@@ -24,11 +24,16 @@ import numpy as np
 import pydantic
 from scipy.stats import qmc
 
-from vtirun.config.errors import Problem, ScenarioError, line_of
+from vtirun.config import limits as _limits
+from vtirun.config.errors import Problem, ScenarioError, excerpt, line_of
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource
 from vtirun.sweep.spec import Axis, Sweep
 from vtirun.units import in_unit_of
+
+#: most nodes and nesting levels of a derived expression (a formula, not a program)
+MAX_EXPRESSION_NODES = 200
+MAX_EXPRESSION_DEPTH = 30
 
 _TOKEN = re.compile(r"([A-Za-z_][A-Za-z0-9_]*)|\[(\d+)\]")
 
@@ -50,12 +55,12 @@ def parse_path(path: str) -> tuple[str | int, ...]:
     for part in path.split("."):
         pos = 0
         for m in _TOKEN.finditer(part):
-            if m.start() != pos:
-                raise ValueError(f"cannot read the path {path!r}")
+            if m.start() != pos or (m.group(2) is not None and len(m.group(2)) > 12):
+                raise ValueError(f"cannot read the path {excerpt(path)}")
             keys.append(m.group(1) if m.group(1) is not None else int(m.group(2)))
             pos = m.end()
         if pos != len(part) or not part:
-            raise ValueError(f"cannot read the path {path!r}")
+            raise ValueError(f"cannot read the path {excerpt(path)}")
     return tuple(keys)
 
 
@@ -80,8 +85,9 @@ def _exists(data, keys) -> bool:
 
 
 def case_id(sc: Scenario) -> str:
-    """Hash of everything that can change a case's results (not its name or description)."""
-    text = json.dumps(sc.model_dump(mode="python", exclude={"name", "description"}), sort_keys=True, default=str)
+    """Hash of everything that can change a case's results (not its name, description or size limits)."""
+    text = json.dumps(sc.model_dump(mode="python", exclude={"name", "description", "limits"}), sort_keys=True,
+                      default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:12]
 
 
@@ -101,18 +107,76 @@ def _scaled(value, factor):
     raise ValueError("scale needs a numeric base value (a number, a list, or a value along the track)")
 
 
+def _range_count(r) -> int:
+    """Number of values of a range, without laying them out; ValueError if unreadable."""
+    start, _ = in_unit_of(r.start, r.start)
+    stop, _ = in_unit_of(r.stop, r.start)
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError("start and stop must be finite")
+    if r.num is not None:
+        return r.num
+    step, _ = in_unit_of(r.step, r.start)
+    with np.errstate(all="ignore"):
+        steps = (stop - start) / step if step != 0 else math.nan
+    if not (math.isfinite(steps) and steps >= 0):
+        raise ValueError("step must be non-zero, finite and point from start to stop")
+    return int(math.floor(steps + 1e-9)) + 1
+
+
 def _range_values(r) -> list:
     start, unit = in_unit_of(r.start, r.start)
     stop, _ = in_unit_of(r.stop, r.start)
+    n = _range_count(r)
     if r.num is not None:
-        vals = np.geomspace(start, stop, r.num) if r.spacing == "log" else np.linspace(start, stop, r.num)
+        vals = np.geomspace(start, stop, n) if r.spacing == "log" else np.linspace(start, stop, n)
     else:
         step, _ = in_unit_of(r.step, r.start)
-        if step == 0 or (stop - start) / step < 0:
-            raise ValueError("step must be non-zero and point from start to stop")
-        n = int(math.floor((stop - start) / step + 1e-9)) + 1
         vals = start + step * np.arange(n)
     return [_with_unit(float(v), unit) for v in vals]
+
+
+def axis_count(axis: Axis) -> int:
+    """How many values an axis takes, without laying them out."""
+    if axis.values is not None:
+        return len(axis.values)
+    if axis.range is not None:
+        return _range_count(axis.range)
+    return len(axis.scale)
+
+
+def count_cases(sweep: Sweep, source: YamlSource | None = None) -> int:
+    """The number of cases the sweep expands to (at most: identical cases are
+    merged), found from the axes alone, before anything is expanded; raises
+    ScenarioError naming the axis for a range that cannot be counted, zip axes of
+    unequal length, or more cases than the ``cases`` limit (vtirun.config.limits;
+    ``--yes`` does not pass it)."""
+    problems = _Problems(source)
+    counts = []
+    for i, axis in enumerate(sweep.axes):
+        try:
+            counts.append(axis_count(axis))
+        except ValueError as exc:
+            problems.add(("axes", i, "range"), str(exc))
+    problems.raise_if_any()
+    if sweep.combine == "grid":
+        total = math.prod(counts)
+    elif sweep.combine == "zip":
+        if len(set(counts)) > 1:
+            for i, n in enumerate(counts):
+                problems.add(("axes", i), f"zip needs axes of equal length; this one has {n} values")
+            problems.raise_if_any()
+        total = counts[0]
+    else:
+        total = sweep.samples
+    limit = _limits.resolve(sweep.limits)["cases"]
+    if total > limit:
+        key = ("samples",) if sweep.combine in ("random", "lhs") else ("axes",)
+        shown = f"{total:,}" if total < 10**30 else f"more than 10^30"
+        problems.add(key, f"the sweep has {shown} cases ({' x '.join(map(str, counts[:8]))}"
+                     f"{' x ...' if len(counts) > 8 else ''} for {sweep.combine}), more than the limit of "
+                     f"{limit:,.0f}, even with --yes ({_limits.how_to_raise('cases')})")
+        problems.raise_if_any()
+    return total
 
 
 def _with_unit(v: float, unit: str):
@@ -153,7 +217,9 @@ def safe_eval(expr: str, lookup) -> float:
     """Evaluate arithmetic over numbers and dotted names; lookup(path) -> float.
 
     Only numbers, + - * / **, unary minus, the functions in _FUNCS and dotted
-    scenario paths are allowed; anything else raises ValueError.
+    scenario paths are allowed; anything else raises ValueError, as does an
+    expression of more than MAX_EXPRESSION_NODES nodes or MAX_EXPRESSION_DEPTH
+    levels (checked before it is evaluated).
     """
 
     def ev(node):
@@ -175,10 +241,20 @@ def safe_eval(expr: str, lookup) -> float:
             return float(lookup(ast.unparse(node)))
         raise ValueError(f"not allowed in an expression: {ast.unparse(node)!r}")
 
+    if len(expr) > 2000:
+        raise ValueError(f"the expression has {len(expr)} characters; at most 2000")
     try:
         tree = ast.parse(expr, mode="eval")
-    except SyntaxError:
-        raise ValueError(f"cannot read the expression {expr!r}") from None
+    except (SyntaxError, ValueError, RecursionError, MemoryError, OverflowError):
+        raise ValueError(f"cannot read the expression {excerpt(expr)}") from None
+    nodes, stack = 0, [(tree, 1)]
+    while stack:  # size and depth without recursion
+        node, depth = stack.pop()
+        nodes += 1
+        if nodes > MAX_EXPRESSION_NODES or depth > MAX_EXPRESSION_DEPTH:
+            raise ValueError(f"the expression is too long or too deeply nested (at most {MAX_EXPRESSION_NODES} "
+                             f"terms and {MAX_EXPRESSION_DEPTH} levels)")
+        stack.extend((child, depth + 1) for child in ast.iter_child_nodes(node))
     return ev(tree)
 
 
@@ -216,7 +292,9 @@ def _combinations(sweep: Sweep, values: list[list], base_si: dict, problems: _Pr
 
 
 def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> list[Case]:
-    """All cases of the sweep; raises ScenarioError (naming the axis) before anything runs."""
+    """All cases of the sweep; raises ScenarioError (naming the axis) before anything runs,
+    and before anything is expanded if the sweep has more cases than its ``cases`` limit."""
+    count_cases(sweep, source)
     problems = _Problems(source)
     base_data = copy.deepcopy(base_data)
     if isinstance(base_data.get("excitation"), dict):
@@ -225,7 +303,7 @@ def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> l
         base = Scenario.model_validate(base_data)
     except pydantic.ValidationError as exc:
         problems.add(("base",), f"the base scenario is not valid: {exc.errors()[0]['msg']} "
-                     f"at {'.'.join(map(str, exc.errors()[0]['loc']))}")
+                     f"at {'.'.join(map(str, exc.errors()[0]['loc']))[:120]}")
         problems.raise_if_any()
     base_si = base.model_dump(mode="python")
     def checked_path(where: tuple, path: str):

@@ -6,9 +6,14 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from vtirun.config.schema import Limits
+
+#: longest derived expression [characters]; "min(2e-5, 4e-4 / vehicle.speed)" is 31
+MAX_EXPRESSION_CHARS = 500
+
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class Range(Strict):
@@ -21,7 +26,7 @@ class Range(Strict):
     start: float | str
     stop: float | str
     step: float | str | None = None
-    num: int | None = Field(None, ge=1)
+    num: int | None = Field(None, ge=1, le=10**15)
     spacing: Literal["linear", "log"] = "linear"
 
     @model_validator(mode="after")
@@ -38,8 +43,8 @@ class Axis(Strict):
     ``track.sleepers.mass[3]``, ``excitation[0].dip_angle``, a whole block), and its
     values as a list, a range, or scale factors applied to the base value."""
 
-    path: str = Field(min_length=1)
-    name: str | None = Field(None, description="column name in tables; default the path")
+    path: str = Field(min_length=1, max_length=500)
+    name: str | None = Field(None, max_length=200, description="column name in tables; default the path")
     values: list[Any] | None = Field(None, min_length=1)
     range: Range | None = None
     scale: list[float] | None = Field(None, min_length=1)
@@ -63,8 +68,8 @@ class Derived(Strict):
     """A value computed from others: ``expr`` is arithmetic (+ - * / ** and sqrt,
     log, exp, abs, min, max) over numbers and dotted scenario paths, in SI units."""
 
-    path: str = Field(min_length=1)
-    expr: str = Field(min_length=1)
+    path: str = Field(min_length=1, max_length=500)
+    expr: str = Field(min_length=1, max_length=MAX_EXPRESSION_CHARS)
 
 
 class Sweep(Strict):
@@ -72,12 +77,15 @@ class Sweep(Strict):
     base: str | None = Field(None, description="path of the base scenario, relative to the sweep file")
     scenario: dict[str, Any] | None = Field(None, description="the base scenario inline")
     combine: Literal["grid", "zip", "random", "lhs"] = "grid"
-    samples: int | None = Field(None, ge=1, description="number of cases for random / lhs")
-    seed: int = 0
+    samples: int | None = Field(None, ge=1, le=10**15, description="number of cases for random / lhs")
+    seed: int = Field(0, ge=0, le=2**63 - 1, description="seed of random / lhs sampling, a whole number >= 0")
     axes: list[Axis] = Field(min_length=1)
     derived: list[Derived] = []
-    confirm_above: int = Field(200, ge=1, description="more cases than this need --yes")
+    confirm_above: int = Field(200, ge=1, le=10**15, description="more cases than this need --yes (also for --list); "
+                               "checked before the sweep is expanded")
     histories: bool = Field(False, description="store the decimated histories of every case")
+    limits: Limits = Field(Limits(), description="size limits: cases (the most a sweep may have, even with "
+                           "--yes), list_length, yaml_values")
 
     @model_validator(mode="after")
     def _form(self):
