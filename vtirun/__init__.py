@@ -4,7 +4,7 @@
 :class:`vtirun.config.schema.Scenario` or the path of a YAML file).
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 
 def simulate(scenario, progress=None):
