@@ -48,7 +48,7 @@ def test_diverged_run_exits_1_naming_time_wheel_and_cause(tmp_path):
     out = tmp_path / "run.h5"
     res = runner.invoke(app, ["simulate", str(write(tmp_path, doc)), "-o", str(out), "-q"])
     assert res.exit_code == 1, res.output
-    assert "diverged at t =" in res.output and "wheel 0" in res.output or "track state" in res.output
+    assert "diverged at t =" in res.output and ("wheel 0" in res.output or "track state" in res.output)
     assert "conditionally stable" in res.output
     assert "Traceback" not in res.output
     assert not out.exists() and not list(tmp_path.glob(".run.h5*"))

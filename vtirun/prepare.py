@@ -244,6 +244,11 @@ def build_vehicle(v: schema.Vehicle, check: _Checker, lateral: bool = False) -> 
     return vm
 
 
+#: the largest vertical rail irregularity a measured file may hold [m]: a crossing's
+#: dip is a few mm, a severe track defect a few tens
+MAX_IRREGULARITY = 0.05
+
+
 def _read_measured(m: schema.Measured, base_dir: Path, path: tuple, check: _Checker, file_mb: float | None = None):
     from vtirun.io.text import InputFileError, read_input
 
@@ -271,6 +276,18 @@ def _read_measured(m: schema.Measured, base_dir: Path, path: tuple, check: _Chec
     if x.size < 2 or np.any(np.diff(x) <= 0):
         check.add(path + ("file",), f"'{file}': x must increase strictly over at least two rows")
         return []
+    for name, v in (("x", x), *cols.items()):
+        bad = np.flatnonzero(~np.isfinite(v))
+        if bad.size:  # a NaN would reach the step loop and read as a diverged run
+            check.add(path + ("file",), f"'{file}' line {bad[0] + 2}: the {name} value is not a finite number")
+            return []
+    for rail, z in cols.items():
+        if np.max(np.abs(z)) * m.scale > MAX_IRREGULARITY:
+            worst = float(np.max(np.abs(z)))
+            check.add(path + ("scale",), f"'{file}': a {rail} rail value of {worst:g} times scale {m.scale:g} is "
+                      f"{worst * m.scale * 1e3:.4g} mm, more than any rail irregularity "
+                      f"({MAX_IRREGULARITY * 1e3:g} mm): is the file in mm (scale: 0.001)?")
+            return []
     sign = 1.0 if m.positive == "down" else -1.0
     return [excitation.measured(RAIL[rail], x, sign * m.scale * z) for rail, z in cols.items()]
 
@@ -343,6 +360,18 @@ def applied_forces(load: schema.ExternalLoad, n_w: int):
         return np.repeat((load.static + load.amplitude * wave)[:, None], n_w, axis=1)
 
     return forces
+
+
+def _check_output(out: schema.Output, dt: float, duration: float, check: _Checker) -> None:
+    """The P1/P2 windows span a few steps at least, and the P2 filter's cut-off lies
+    between one period per run and the Nyquist frequency of the time step."""
+    for key in ("p1_window", "p2_window"):
+        if getattr(out, key) < 5 * dt:
+            check.add(("output", key), f"{getattr(out, key):.3g} s is shorter than 5 time steps ({5 * dt:.3g} s): "
+                      "the peak would be the force at the event itself")
+    if not 1.0 / duration <= out.filter_cutoff <= 0.5 / dt:
+        check.add(("output", "filter_cutoff"), f"{out.filter_cutoff:.4g} Hz is outside {1.0 / duration:.4g} Hz (one "
+                  f"period in the {duration:.4g} s run) to {0.5 / dt:.4g} Hz (half the step rate)")
 
 
 def _check_path(check: _Checker, tm, start: float, wheel_x: np.ndarray, distance: float, start_key: tuple,
@@ -428,6 +457,7 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     _check_path(check, tm, start, vm.wheel_x, distance, start_key,
                 ("solver", "distance" if sv.distance is not None else "duration"))
 
+    _check_output(sc.output, sv.time_step, n_steps * sv.time_step, check)
     try:
         nmk = Newmark(sv.time_step, sv.gamma, sv.beta, sv.allow_conditionally_stable)
     except ValueError as exc:
@@ -508,7 +538,8 @@ def _lead_in(given: float | None, start: float, vm, irr: excitation.Irregularity
              check: _Checker) -> float:
     """The lead-in [m]: the given one, checked to end before every wheel's first impact
     event and within the run, or by default LEAD_IN shortened to half of either, and
-    none where the rail is smooth over every wheel's first LEAD_IN of travel."""
+    none where every wheel starts on a level rail (zero irregularity and slope): a
+    dipped joint or a crossing further on then keeps its whole shape."""
     room = distance
     rough = False
     for w in range(vm.n_wheels):
@@ -516,7 +547,7 @@ def _lead_in(given: float | None, start: float, vm, irr: excitation.Irregularity
         ahead = [e - a for e in irr.events(int(vm.wheel_rail[w])) if e > a]
         if ahead:
             room = min(room, ahead[0])
-        x = a + np.linspace(0.0, min(LEAD_IN, distance), 3001)
+        x = a + np.array([-1e-3, 0.0, 1e-3])
         rough = rough or bool(np.any(irr(np.full(x.shape, vm.wheel_rail[w]), x) != 0.0))
     if given is None:
         return min(LEAD_IN, 0.5 * room) if rough else 0.0

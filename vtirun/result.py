@@ -84,6 +84,9 @@ class RunSummary:
     def span_note(self) -> str:
         """The loaded span and the lead-in, in words, for table titles."""
         a, b = self.loaded_span
+        if np.isnan(a):
+            return ("loaded span unknown: the file was written before vtirun 0.2, so no sleeper end is evaluated; "
+                    "run the scenario again")
         span = (f"sleeper ends at x = {a:.2f} to {b:.2f} m" if a <= b else
                 "no sleeper end (the run is too short to pass any fully)")
         lead = f"; lead-in {self.lead_in:g} m ({self.lead_in_time * 1e3:.0f} ms) excluded" if self.lead_in > 0 else ""
@@ -165,7 +168,8 @@ class RunSummary:
                 "P2/static": self.p2 / self.static_wheel_load[self.impact_wheel]}
         units = {"event_x": "m", "P1": "kN", "t_P1": "ms", "P2": "kN", "t_P2": "ms"}
         scale = {"P1": 1e-3, "P2": 1e-3, "t_P1": 1e3, "t_P2": 1e3}
-        return Table(f"P1/P2 impact forces (P2 low-pass {self.filter_cutoff:g} Hz)", cols, units, scale)
+        blank = " (blank: the run ends within the event's window)" if np.isnan(self.p2).any() else ""
+        return Table(f"P1/P2 impact forces (P2 low-pass {self.filter_cutoff:g} Hz){blank}", cols, units, scale)
 
     def sleeper_table(self) -> Table:
         n_s = self.sleeper_x.size

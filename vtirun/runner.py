@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 from typing import Callable
 
@@ -62,7 +63,17 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
             if 0.0 <= t_e <= sol.time[-1]:
                 imp = impact(sol.time, sol.contact_force[:, w], filtered[:, w], t_e, out.p1_window, out.p2_window)
                 rows.append((w, xe, imp.p1, imp.t_p1, imp.p2, imp.t_p2))
+                if np.isnan(imp.p2):
+                    short = (t_e + max(out.p1_window, out.p2_window) - sol.time[-1]) * p.speed
+                    warnings.warn(f"the impact at x = {xe:.3f} m under wheel {w} is not fully evaluated (P1/P2 "
+                                  f"blank): the run ends within its window; run {short:.3f} m further", RuntimeWarning,
+                                  stacklevel=2)
     cols = np.array(rows, float).reshape(-1, 6)
+    peak = float(np.max(sol.contact_force, initial=0.0))
+    if p.applied is None and peak > SUSPECT * float(np.max(sol.static_force)):
+        warnings.warn(f"the largest contact force, {peak / 1e3:.4g} kN, is {peak / np.max(sol.static_force):.0f} times "
+                      "the static wheel load: check the irregularity (its units and scale) and the contact parameters",
+                      RuntimeWarning, stacklevel=2)
     ends = {**sol.envelope, "static_ballast_force": static_ballast_envelope(p, sol),
             "trackbed_stiffness": p.track.bed_k.ravel().copy()}
     hist = out.histories
@@ -87,6 +98,10 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
         loaded_span=span.loaded_span(sol.wheel_x[0], sol.wheel_x[-1], p.lead_in, margin),
     )
 
+
+#: a contact force this many times the static wheel load is suspect (measured P1 on
+#: crossings and severe dipped joints reaches 3-6 times): it is warned about
+SUSPECT = 10.0
 
 #: a contact moving this far [m] sideways within JUMP_LENGTH of travel has moved to
 #: another running surface (the table interpolates the jump over one table interval)

@@ -207,7 +207,10 @@ def read_summary(root: h5py.Group) -> RunSummary:
         supports={k: v[()] for k, v in s["supports"].items()} if "supports" in s else None,
         bearers={k: v[()] for k, v in s["bearers"].items()} if "bearers" in s else None,
         contact_summary={k: v[()] for k, v in s["contact"].items()} if "contact" in s else None,
-        **{k: s[k][()] for k in ("lead_in", "lead_in_time", "loaded_span") if k in s}, **kw)
+        # a file from before vtirun 0.2 has no loaded span: it is unknown (NaN), so no
+        # end counts as loaded and settlement is not evaluated, rather than every end
+        loaded_span=s["loaded_span"][()] if "loaded_span" in s else np.full(2, np.nan),
+        **{k: s[k][()] for k in ("lead_in", "lead_in_time") if k in s}, **kw)
 
 
 def read(path: str | os.PathLike, command: str | None = None) -> Result:
