@@ -363,11 +363,11 @@ def applied_forces(load: schema.ExternalLoad, n_w: int):
 
 
 def _check_output(out: schema.Output, dt: float, duration: float, check: _Checker) -> None:
-    """The P1/P2 windows span a few steps at least, and the P2 filter's cut-off lies
+    """The P1/P2 windows span two steps at least, and the P2 filter's cut-off lies
     between one period per run and the Nyquist frequency of the time step."""
     for key in ("p1_window", "p2_window"):
-        if getattr(out, key) < 5 * dt:
-            check.add(("output", key), f"{getattr(out, key):.3g} s is shorter than 5 time steps ({5 * dt:.3g} s): "
+        if getattr(out, key) < 2 * dt:
+            check.add(("output", key), f"{getattr(out, key):.3g} s is shorter than 2 time steps ({2 * dt:.3g} s): "
                       "the peak would be the force at the event itself")
     if not 1.0 / duration <= out.filter_cutoff <= 0.5 / dt:
         check.add(("output", "filter_cutoff"), f"{out.filter_cutoff:.4g} Hz is outside {1.0 / duration:.4g} Hz (one "
