@@ -217,11 +217,9 @@ def contact_time(problem, steps: int = 20000) -> float:
 
 
 def bench_tables() -> str:
-    import numba
-
     from vtirun.contact.geometry import ContactSearch
     from vtirun.contact.tables import contact_table
-    from vtirun.contact.track_table import N_FIELDS, crossing_positions, lookup_track, track_contact_table
+    from vtirun.contact.track_table import N_FIELDS, crossing_positions, lookup_many, track_contact_table
     from vtirun.profiles import TrackLayout, place_rails, rail_head, s1002
     from vtirun.profiles.parametric_crossing import CrossingDesign, parametric_crossing
 
@@ -241,21 +239,14 @@ def bench_tables() -> str:
                                 -10 * mm, 10 * mm, two_point=True)
     t_track = time.perf_counter() - t0
 
-    @numba.njit
-    def many(packed, x_tab, y0, dy, r0, xs, ys, out):
-        bad = 0
-        for n in range(xs.size):
-            bad += lookup_track(packed, x_tab, y0, dy, r0, xs[n], ys[n], 1e-3, out) != 0
-        return bad
-
     rng = np.random.default_rng(3)
     n = 200_000
     xs, ys = np.sort(rng.uniform(-1.0, 2.0, n)), rng.uniform(-6 * mm, 6 * mm, n)
     out = np.empty((N_FIELDS, 2))
     args = (table.packed, table.x, table.y_start, table.y_step, table.nominal_radius)
-    many(*args, xs[:5], ys[:5], out)
+    lookup_many(*args, xs[:5], ys[:5], 1e-3, out)  # loads the compiled loop
     t0 = time.perf_counter()
-    many(*args, xs, ys, out)
+    lookup_many(*args, xs, ys, 1e-3, out)
     per_call = (time.perf_counter() - t0) / n
     print(f"contact table {t_contact:.3f} s, track table ({x.size} positions) {t_track:.2f} s, "
           f"lookup {per_call * 1e6:.2f} us", flush=True)

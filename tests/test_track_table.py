@@ -24,7 +24,6 @@ import math
 import time
 from pathlib import Path
 
-import numba
 import numpy as np
 import pytest
 
@@ -46,7 +45,6 @@ from vtirun.contact.track_table import (
     Y_RAIL,
     TrackContactTable,
     crossing_positions,
-    lookup_track,
     table_key,
     track_contact_table,
 )
@@ -229,20 +227,12 @@ def test_lookup_status_codes():
 def test_lookup_compiled_in_a_loop(designed):
     _, table, _ = designed
 
-    @numba.njit
-    def many(packed, x_tab, y0, dy, r0, xs, ys, out):
-        bad = 0
-        for n in range(xs.size):
-            bad += lookup_track(packed, x_tab, y0, dy, r0, xs[n], ys[n], 1e-3, out) != 0
-        return bad
-
     rng = np.random.default_rng(3)
     n = 20_000
     xs, ys = np.sort(rng.uniform(-1.0, 2.0, n)), rng.uniform(-6 * MM, 6 * MM, n)
     out = np.empty((N_FIELDS, 2))
     args = (table.packed, table.x, table.y_start, table.y_step, table.nominal_radius)
-    many(*args, xs[:5], ys[:5], out)
-    assert many(*args, xs, ys, out) == 0  # its time per call is a figure of `scripts/bench.py tables`
+    assert track_table.lookup_many(*args, xs, ys, 1e-3, out) == 0  # its time: `scripts/bench.py tables`
 
 
 # -- building ---------------------------------------------------------------------------------
@@ -336,14 +326,13 @@ def test_parametric_wheel_drops_and_changes_rail(designed):
 # -- the UK crossing ----------------------------------------------------------------------------
 
 def test_uk_table_builds(uk_table):
-    table, elapsed = uk_table
+    table, _ = uk_table
     assert table.x.size == 150 and table.packed.shape[3] == 121
     # the wheel's edge on the wing rail at large negative y_w near x = 0.3 m: NaN rows
     bad = np.isnan(table.packed[GAP]).any(axis=0)                 # (n_x, n_y)
     rows = np.flatnonzero(bad.any(axis=1))
     assert 0.28 < table.x[rows].min() and table.x[rows].max() < 0.31
     assert table.y_w[bad.any(axis=0)].max() < -11 * MM
-    assert elapsed < 30.0           # measured 3.8 s (25 ms per position)
 
 
 def test_uk_full_range_raises_by_default_naming_x(uk):

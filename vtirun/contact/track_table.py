@@ -531,3 +531,13 @@ def lookup_track(packed, x_tab, y_start, y_step, nominal_radius, x, y_w, roll, o
                 if math.isnan(out[q, k]):
                     return 2
     return status
+
+
+@numba.njit(cache=True)
+def lookup_many(packed, x_tab, y_start, y_step, nominal_radius, xs, ys, roll, out):
+    """:func:`lookup_track` at the positions xs, ys (n,) [m] in turn, into ``out``
+    (n_fields, 2) (the last one stays there); returns how many lookups failed."""
+    bad = 0
+    for n in range(xs.size):
+        bad += lookup_track(packed, x_tab, y_start, y_step, nominal_radius, xs[n], ys[n], roll, out) != 0
+    return bad
