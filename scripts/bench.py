@@ -52,7 +52,7 @@ import numpy as np
 from vtirun.config.schema import Scenario
 from vtirun.prepare import prepare
 from vtirun.runner import postprocess
-from vtirun.solver import banded
+from vtirun.linalg import banded
 from vtirun.solver.coupled import solve
 
 

@@ -89,7 +89,7 @@ def test_static_start_spreads_the_rails_by_the_contact_loads():
     """The rails' static lateral load balances the lateral forces on the wheels (the
     track's share of the contact loads sums to minus the wheels' share)."""
     from vtirun.model.track import Y
-    from vtirun.solver import banded
+    from vtirun.linalg import banded
 
     doc = _changed(PLAIN, **{"vehicle.wheelsets": [{"x": 0.0, "mass": 1500.0, "lateral_start": 0.004}],
                              "solver.distance": 0.1})

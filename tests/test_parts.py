@@ -10,7 +10,7 @@ from vtirun.config.schema import RailDamping, Scenario
 from vtirun.model import excitation
 from vtirun.post.impact import impact, lowpass
 from vtirun.prepare import prepare
-from vtirun.solver import banded
+from vtirun.linalg import banded
 
 
 def test_banded_solve_matches_superlu():

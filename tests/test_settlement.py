@@ -173,7 +173,7 @@ def test_settled_track_follows_its_supports():
     """Uniform settlement: the rail drops by it and the spring forces do not change;
     one settled sleeper: its spring is partly unloaded, the rail dips over it."""
     from vtirun.settle import settled_state
-    from vtirun.solver import banded
+    from vtirun.linalg import banded
 
     tr = prepare(Scenario.model_validate(plain_line())).problem.track
     fac = banded.factorize(tr.stiffness)

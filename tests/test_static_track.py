@@ -7,7 +7,7 @@ from scipy.integrate import quad
 from conftest import plain_line
 from vtirun.config.schema import Scenario
 from vtirun.prepare import prepare
-from vtirun.solver import banded
+from vtirun.linalg import banded
 from vtirun.solver.coupled import static_state
 
 P_AXLE = 200e3

@@ -514,7 +514,7 @@ def _check_lateral_start(sc: schema.Scenario, problem: RunProblem, check: _Check
     Solved here as the run will (one factorisation), so that a start the table does
     not cover is bad input (exit 2), not a failed run."""
     from vtirun.contact.geometry import ContactGeometryError
-    from vtirun.solver import banded
+    from vtirun.linalg import banded
     from vtirun.solver.coupled import static_state
 
     try:

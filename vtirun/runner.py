@@ -18,7 +18,7 @@ from vtirun.model import span
 from vtirun.post.impact import impact, lowpass
 from vtirun.prepare import Prepared, prepare
 from vtirun.result import Result
-from vtirun.solver import banded
+from vtirun.linalg import banded
 from vtirun.solver.coupled import Solution, solve
 from vtirun.contact import damage
 from vtirun.solver import contact3d

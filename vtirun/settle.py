@@ -15,7 +15,7 @@ from vtirun.prepare import Prepared
 from vtirun.result import RunSummary
 from vtirun.runner import postprocess
 from vtirun.settlement import loop, rates, traffic
-from vtirun.solver import banded
+from vtirun.linalg import banded
 from vtirun.solver.coupled import solve
 
 

@@ -22,7 +22,7 @@ import scipy.linalg
 from scipy.optimize import brentq
 
 from vtirun.model.track import TrackModel
-from vtirun.solver.banded import bandwidth
+from vtirun.linalg.banded import bandwidth
 
 
 def load_vector(track: TrackModel, x: float, rails=(0, 1)) -> np.ndarray:
@@ -126,7 +126,7 @@ def peaks(freqs: np.ndarray, magnitude: np.ndarray, n: int = 3) -> list[Peak]:
 def static_stiffness(track: TrackModel, rail: int, xs: np.ndarray) -> np.ndarray:
     """Static point stiffness [N/m] of one rail at positions xs (n,): 1 / (rail deflection
     under a unit force there), the other rail unloaded."""
-    from vtirun.solver import banded
+    from vtirun.linalg import banded
 
     fac = banded.factorize(track.stiffness)
     out = np.empty(len(xs))

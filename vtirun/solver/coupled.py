@@ -14,7 +14,8 @@ import scipy.sparse.linalg as spla
 
 from vtirun.model.track import PHI, Z, TrackModel
 from vtirun.model.vehicle import VehicleModel
-from vtirun.solver import banded, contact3d, kernel, static, supports
+from vtirun.linalg import banded
+from vtirun.solver import contact3d, kernel, static, supports
 from vtirun.solver.newmark import Newmark
 from vtirun.errors import NumericalFailure
 

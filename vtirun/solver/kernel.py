@@ -24,7 +24,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from vtirun.solver.banded import band_solve
+from vtirun.linalg.banded import band_solve
 from vtirun.solver.contact3d import finish_outputs, step_contact
 
 

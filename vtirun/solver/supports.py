@@ -34,7 +34,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from vtirun.model.track import TrackModel
-from vtirun.solver import banded
+from vtirun.linalg import banded
 
 GRAVITY = 9.81
 
