@@ -22,7 +22,7 @@ from vtirun.config.yamlsource import YamlSource
 from vtirun.contact import hertz
 from vtirun.model import bearer, excitation, rails, track, vehicle
 from vtirun.settlement import rates, traffic
-from vtirun.solver.coupled import Problem as RunProblem
+from vtirun.solver.problem import Problem as RunProblem
 from vtirun.solver.newmark import Newmark
 
 RAIL = {"left": track.LEFT, "right": track.RIGHT}

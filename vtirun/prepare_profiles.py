@@ -21,8 +21,8 @@ from vtirun.io.table_cache import FileTableCache
 from vtirun.model import excitation
 from vtirun.profiles import (Crossing, CrossingDesign, ProfileError, TrackLayout, parametric_crossing, place_rails,
                              rail_head, read_simpack, read_text, s1002)
-from vtirun.solver.contact3d import FIELDS
-from vtirun.solver.coupled import Contact3D
+from vtirun.solver.contact_outputs import FIELDS
+from vtirun.solver.problem import Contact3D
 
 #: the contact table extends this far [m] beyond the wheels' path
 MARGIN = 1.0

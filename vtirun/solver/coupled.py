@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 import warnings
 from dataclasses import dataclass
@@ -17,68 +16,8 @@ from vtirun.model.vehicle import VehicleModel
 from vtirun.linalg import banded
 from vtirun.solver import contact3d, kernel, static, supports
 from vtirun.solver.newmark import Newmark
+from vtirun.solver.problem import Contact3D, Problem  # noqa: F401  (part of this module's interface)
 from vtirun.errors import NumericalFailure
-
-
-@dataclass(frozen=True)
-class Problem:
-    """Everything one run needs, as plain numbers and arrays (SI units).
-
-    start_x: position of the vehicle reference at t = 0 [m] (wheel w is at
-    start_x + vehicle.wheel_x[w] + speed * t); irregularity(rail (n,), x (n,))
-    -> vertical rail-surface offset (n,) [m], positive downward (a dip);
-    k_hertz (n_w,) [m/N^(2/3)]; tolerance relative to the static wheel load.
-    applied: for a run loaded by prescribed forces instead of wheels (the moving
-    and stationary loads of the thesis's Chapter 7), applied(t (n,)) -> forces
-    (n, n_w) [N] at the "wheel" positions; the vehicle is then a placeholder.
-    """
-
-    track: TrackModel
-    vehicle: VehicleModel
-    speed: float
-    start_x: float
-    n_steps: int
-    newmark: Newmark
-    irregularity: Callable[[np.ndarray, np.ndarray], np.ndarray]
-    k_hertz: np.ndarray
-    tolerance: float = 1e-6
-    max_iterations: int = 50
-    decimation: int = 10
-    applied: Callable[[np.ndarray], np.ndarray] | None = None
-    applied_static: np.ndarray | None = None  # (n_w,) static part of the applied loads [N]
-    contact3d: "Contact3D | None" = None  # profile contact with lateral dynamics, or None (vertical only)
-    initial_lateral: np.ndarray | None = None  # (n_ws,) wheelset lateral displacement at t = 0 [m]
-    lead_in: float = 0.0  # [m] each wheel's irregularity ramps in over this distance of its travel
-    conditionally_stable: bool = False  # the Newmark parameters may diverge (named in a failure)
-
-    @property
-    def lead_in_steps(self) -> int:
-        """Steps of the lead-in: the first step that enters the envelopes."""
-        if self.lead_in <= 0 or self.speed <= 0:
-            return 0
-        return min(int(math.ceil(self.lead_in / (self.speed * self.newmark.dt))), self.n_steps)
-
-
-@dataclass(frozen=True)
-class Contact3D:
-    """The profile contact of a 3-D run (see :mod:`vtirun.solver.contact3d`).
-
-    packed (n_f, 2, n_x, n_y) track contact table at positions x_tab (n_x,) [m] on
-    the lateral grid y_start + j y_step [m]; nominal_radius r0 [m]; fields (12,) the
-    indices of contact3d.FIELDS in it; friction mu [-]; shear_modulus [Pa];
-    lookup(x, y_w, roll) -> (n_f, 2) for the static start.
-    """
-
-    packed: np.ndarray
-    x_tab: np.ndarray
-    y_start: float
-    y_step: float
-    nominal_radius: float
-    fields: np.ndarray
-    friction: float
-    shear_modulus: float
-    lookup: Callable[[float, float, float], np.ndarray]
-    two_point: bool = False
 
 
 @dataclass(frozen=True)
