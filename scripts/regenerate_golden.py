@@ -17,8 +17,7 @@ import yaml
 from vtirun.config import load
 from vtirun.io import hdf5
 from vtirun.prepare import prepare
-from vtirun.runner import postprocess
-from vtirun.solver.coupled import solve
+from vtirun.runner import run as run_case
 
 ROOT = Path(__file__).resolve().parents[1]
 #: scenario file -> changes (vehicle start [m], distance [m]) that keep the run short
@@ -44,7 +43,7 @@ def run(name: str, out_dir: Path) -> Path:
     text = shortened_text(name)
     sc, source = load.loads(text, f"{name}.yaml")
     prep = prepare(sc, source, base_dir=ROOT / "configs")
-    return hdf5.write(postprocess(sc, prep, solve(prep.problem), text), out_dir / f"{name}.h5")
+    return hdf5.write(run_case(sc, prep, text), out_dir / f"{name}.h5")
 
 
 def main() -> int:

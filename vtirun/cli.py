@@ -144,22 +144,16 @@ def simulate(
     from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
     from vtirun.io import hdf5
-    from vtirun.runner import postprocess
-    from vtirun.solver.coupled import solve
-    from vtirun.solver.static import ContactFailure
+    from vtirun.runner import run
 
     sc, source, prep = _prepared(scenario, output)
     columns = (TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"),
                TimeElapsedColumn(), TimeRemainingColumn())
     with Progress(*columns, disable=quiet or not sys.stderr.isatty(), transient=True) as bar:
         task = bar.add_task("run", total=prep.problem.n_steps + 1)
-        try:
-            sol = solve(prep.problem, progress=lambda done, total: bar.update(task, completed=done))
-        except ContactFailure as exc:
-            _fail(f"{scenario}: {exc}", code=1)
-    result = postprocess(sc, prep, sol, scenario.read_text())
+        result = run(sc, prep, scenario.read_text(), lambda done, total: bar.update(task, completed=done))
     hdf5.write(result, output)
-    t = sol.timing
+    t = result.timing
     typer.echo(f"wrote {output}: {prep.problem.n_steps} steps, {int(t['ndof'])} DOFs, "
                f"step loop {t['loop_s']:.2f} s")
 

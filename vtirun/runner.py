@@ -192,6 +192,16 @@ def bearer_summary(tr, sol: Solution) -> dict[str, np.ndarray] | None:
             "max_stress": env[0, n_bn + n_be:], "min_stress": env[1, n_bn + n_be:]}
 
 
+def run(sc: Scenario, prep: Prepared, text: str | None = None,
+        progress: Callable[[int, int], None] | None = None) -> Result:
+    """Solve a prepared scenario and post-process it: the one way every command, sweep
+    worker, calibration and settlement loop runs a case. ``text`` is the scenario YAML
+    the Result stores (by default the scenario in SI units); progress(done, total) in
+    steps. Raises NumericalFailure subclasses when the run fails."""
+    sol = solve(prep.problem, progress=progress)
+    return postprocess(sc, prep, sol, text if text is not None else scenario_text(sc))
+
+
 def simulate(scenario: Scenario | str | os.PathLike, progress: Callable[[int, int], None] | None = None,
              source: YamlSource | None = None) -> Result:
     """Run a scenario (a Scenario object or the path of a YAML file) and return its Result.
@@ -203,6 +213,4 @@ def simulate(scenario: Scenario | str | os.PathLike, progress: Callable[[int, in
         path = Path(scenario)
         scenario, source = config_load.load(path)
         text = path.read_text()
-    prep = prepare(scenario, source)
-    sol = solve(prep.problem, progress=progress)
-    return postprocess(scenario, prep, sol, text if text is not None else scenario_text(scenario))
+    return run(scenario, prepare(scenario, source), text, progress)

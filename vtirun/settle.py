@@ -13,10 +13,9 @@ from vtirun.model import excitation, span
 from vtirun.model.track import Z
 from vtirun.prepare import Prepared
 from vtirun.result import RunSummary
-from vtirun.runner import postprocess
+from vtirun import runner
 from vtirun.settlement import loop, rates, traffic
 from vtirun.linalg import banded
-from vtirun.solver.coupled import solve
 
 
 @dataclass(frozen=True)
@@ -89,7 +88,7 @@ def settle(sc: Scenario, prep: Prepared, text: str,
             excitation.measured(r, track.nodes_x, prof[r]) for r in (0, 1))
         irr = excitation.Irregularity(comps)
         run = replace(prep, problem=replace(p0, irregularity=irr), irregularity=irr)
-        summary = postprocess(sc, run, solve(run.problem), text).summary()
+        summary = runner.run(sc, run, text).summary()
         last["summary"] = summary
         # the vehicle's forces come on top of the settled track's own redistribution
         ends = {**summary.envelopes,

@@ -11,8 +11,7 @@ import yaml
 from vtirun.config import schema
 from vtirun.config.yamlsource import YamlSource
 from vtirun.prepare import prepare
-from vtirun.runner import postprocess
-from vtirun.solver.coupled import solve
+from vtirun.runner import run
 
 
 @dataclass(frozen=True)
@@ -45,7 +44,7 @@ class TrackbedModel:
         """Peak downward displacement per sleeper end (2 n_s,) [m] with stiffness k."""
         sc = self.with_stiffness(k)
         prep = prepare(sc, self.source)
-        return postprocess(sc, prep, solve(prep.problem), "").envelopes["max_displacement"]
+        return run(sc, prep, "").envelopes["max_displacement"]
 
 
 def trackbed_model(sc: schema.Scenario, source: YamlSource | None) -> TrackbedModel:

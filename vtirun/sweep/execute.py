@@ -77,8 +77,7 @@ def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
         orphans.exit_with(parent_pid)
 
     from vtirun.prepare import prepare
-    from vtirun.runner import postprocess, scenario_text
-    from vtirun.solver.coupled import solve
+    from vtirun.runner import run
 
     t0 = time.perf_counter()
     text = yaml.safe_dump(data, sort_keys=False)
@@ -86,7 +85,7 @@ def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
         with threadpool_limits(1):  # one BLAS thread per worker: the workers are the parallelism
             sc = Scenario.model_validate(data)
             prep = prepare(sc, None, Path(base_dir))
-            result = postprocess(sc, prep, solve(prep.problem), text or scenario_text(sc))
+            result = run(sc, prep, text or None)
     except Exception as exc:  # noqa: BLE001 - any failure of one case is recorded, the others go on
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         return study.CaseRecord(case_id, "failed", time.perf_counter() - t0, {}, {},
