@@ -55,6 +55,9 @@ class Solution:
     nonlinear_springs: supports.NonlinearSprings | None = None
     bearer_envelope: np.ndarray | None = None
     contact: np.ndarray | None = None  # (n_t, n_w, N_OUT) 3-D contact quantities, see contact3d.OUTPUTS
+    #: b (ndof,) -> K^-1 b with the run's factor of the static stiffness, for the
+    #: post-processing's static solves (one factorisation of K per run)
+    static_solve: Callable[[np.ndarray], np.ndarray] | None = None
 
 
 SUPPORT_ENVELOPES = ("max_compression", "min_compression", "max_force", "min_force")
@@ -360,7 +363,7 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
         static_force=s0.force, iterations=out_iter,
         support_envelope=dict(zip(SUPPORT_ENVELOPES, env_sup)), support_events=nl_events,
         nonlinear_springs=nl, bearer_envelope=env_obs,
-        contact=out_contact if p.contact3d is not None else None,
+        contact=out_contact if p.contact3d is not None else None, static_solve=k_fac.solve,
         timing={"static_s": t_static, "setup_s": t_setup, "loop_s": t_loop,
                 "bandwidth": float(fac.bandwidth), "ndof": float(tr.ndof)},
     )
