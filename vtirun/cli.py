@@ -398,7 +398,7 @@ def _laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: 
 
     try:
         block = load.loads(hdf5.scenario_text(result_file, case), str(result_file))[0].settlement
-    except (ScenarioError, KeyError):
+    except ScenarioError:  # a stored scenario this version no longer accepts: no block
         block = None
     specs = [Law(name=n) for n in laws] if laws else (block.laws if block else None)
     try:

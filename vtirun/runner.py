@@ -14,7 +14,6 @@ from vtirun import __version__
 from vtirun.config import load as config_load
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource
-from vtirun.model import span
 from vtirun.post.impact import impact, lowpass
 from vtirun.prepare import Prepared, prepare
 from vtirun.result import Result
@@ -79,8 +78,6 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
             "trackbed_stiffness": p.track.bed_k.ravel().copy()}
     hist = out.histories
     empty = np.zeros((0, sol.end_z.shape[1]))
-    tr = p.track
-    margin = span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.pad_k, tr.bed_k, tr.sleeper_x)
     return Result(
         name=sc.name, scenario_yaml=text, version=__version__, six_foot_side=sc.track.six_foot_side,
         filter_cutoff=out.filter_cutoff, time=sol.time, wheel_x=sol.wheel_x, contact_force=sol.contact_force,
@@ -96,7 +93,7 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
         contact=contact if hist else None,
         contact_summary=None if contact is None else contact_summary(contact),
         lead_in=p.lead_in, lead_in_time=p.lead_in_steps * dt,
-        loaded_span=span.loaded_span(sol.wheel_x[0], sol.wheel_x[-1], p.lead_in, margin),
+        loaded_span=p.loaded_span(),
     )
 
 

@@ -58,11 +58,9 @@ def settled_state(track, fac: banded.BandedCholesky, settlement: np.ndarray) -> 
 def check_span(p, key: str) -> None:
     """InputError unless the run of ``p`` passes some sleeper fully: only those settle."""
     tr = p.track
-    a = p.start_x + p.vehicle.wheel_x
-    margin = span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.pad_k, tr.bed_k, tr.sleeper_x)
-    distance = p.speed * p.n_steps * p.newmark.dt
-    if not span.in_span(tr.sleeper_x, span.loaded_span(a, a + distance, p.lead_in, margin)).any():
-        need = float(np.ptp(a)) + p.lead_in + 2 * margin + float(np.median(np.diff(tr.sleeper_x)))
+    margin = p.influence_length
+    if not span.in_span(tr.sleeper_x, p.loaded_span()).any():
+        need = float(np.ptp(p.vehicle.wheel_x)) + p.lead_in + 2 * margin + float(np.median(np.diff(tr.sleeper_x)))
         raise InputError(f"{key}: the run passes no sleeper fully, so there is nothing to settle: every wheelset "
                          f"must run its lead-in ({p.lead_in:g} m) and an influence length ({margin:.2f} m) before a "
                          f"sleeper and past it; run at least {need:.2f} m")

@@ -10,6 +10,7 @@ from typing import Callable
 
 import numpy as np
 
+from vtirun.model import span
 from vtirun.model.track import TrackModel
 from vtirun.model.vehicle import VehicleModel
 from vtirun.solver.newmark import Newmark
@@ -52,6 +53,18 @@ class Problem:
         if self.lead_in <= 0 or self.speed <= 0:
             return 0
         return min(int(math.ceil(self.lead_in / (self.speed * self.newmark.dt))), self.n_steps)
+
+    @property
+    def influence_length(self) -> float:
+        """[m] the margin of the loaded span (see :mod:`vtirun.model.span`)."""
+        tr = self.track
+        return span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.pad_k, tr.bed_k, tr.sleeper_x)
+
+    def loaded_span(self) -> np.ndarray:
+        """(2,) [m] the sleeper ends every wheelset of the run passes fully after its lead-in."""
+        start = self.start_x + self.vehicle.wheel_x
+        end = start + self.speed * (self.n_steps * self.newmark.dt)
+        return span.loaded_span(start, end, self.lead_in, self.influence_length)
 
 
 @dataclass(frozen=True)
