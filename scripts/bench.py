@@ -50,7 +50,7 @@ import time
 import numpy as np
 
 from vtirun.config.schema import Scenario
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import postprocess
 from vtirun.linalg import banded
 from vtirun.solver.coupled import solve

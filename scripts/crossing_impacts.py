@@ -18,9 +18,10 @@ from pathlib import Path
 import yaml
 
 from vtirun.config.schema import Scenario
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import postprocess
 from vtirun.solver.coupled import solve
+from vtirun.post.run_tables import impact_table
 
 
 def main() -> int:
@@ -40,7 +41,7 @@ def main() -> int:
         sc = Scenario.model_validate(doc)
         prep = prepare(sc, None, path.parent)
         sol = solve(prep.problem)
-        imp = postprocess(sc, prep, sol, "").impact_table().columns
+        imp = impact_table(postprocess(sc, prep, sol, "")).columns
         row = {key: value, "P1_kN": (imp["P1"] / 1e3).round(1).tolist(), "P2_kN": (imp["P2"] / 1e3).round(1).tolist(),
                "event_x": imp["event_x"].round(3).tolist(),
                "max_force_kN": (sol.contact_force.max(axis=0) / 1e3).round(1).tolist()}

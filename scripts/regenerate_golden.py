@@ -16,7 +16,7 @@ import yaml
 
 from vtirun.config import load
 from vtirun.io import hdf5
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import run as run_case
 
 ROOT = Path(__file__).resolve().parents[1]

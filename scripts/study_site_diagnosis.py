@@ -52,7 +52,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from vtirun.config import load as cload  # noqa: E402
-from vtirun.prepare import prepare  # noqa: E402
+from vtirun.build import prepare  # noqa: E402
 from vtirun.runner import postprocess  # noqa: E402
 from vtirun.solver.coupled import solve  # noqa: E402
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from vtirun.config import load
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import postprocess
 from vtirun.solver.coupled import solve
 

@@ -16,8 +16,9 @@ from vtirun.cli import app
 from vtirun.config.schema import Scenario
 from vtirun.contact.tables import equivalent_conicity, klingel_wavelength
 from vtirun.contact.track_table import FIELDS
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.solver import coupled
+from vtirun.post.run_tables import impact_table
 
 PLAIN = {
     "name": "free wheelset on plain line",
@@ -126,15 +127,15 @@ def test_uk_crossing_transfer_dip_and_impacts():
     around = (x > 16.3) & (x < 16.9)
     i = np.argmax(np.where(around, gap, -np.inf))
     assert gap[i] > gap[before].mean() + 5e-4 and gap[i] > gap[after].mean() + 3e-4  # the wheel drops, then recovers
-    imp = res.impact_table().columns
+    imp = impact_table(res).columns
     row = list(imp["wheel"]).index(w)
     assert imp["P1"][row] > imp["P2"][row] > 1.5 * res.static_wheel_load[w]
     assert abs(imp["event_x"][row] - 16.57) < 0.1
 
-    trailing = _run(_changed(doc, **{"contact.crossing.direction": "trailing"}), UK.parent)[2].impact_table().columns
+    trailing = impact_table(_run(_changed(doc, **{"contact.crossing.direction": "trailing"}), UK.parent)[2]).columns
     assert abs(trailing["P1"][0] - imp["P1"][row]) > 0.1 * imp["P1"][row]
 
-    slow = _run(_changed(doc, **{"vehicle.speed": 20.0}), UK.parent)[2].impact_table().columns
+    slow = impact_table(_run(_changed(doc, **{"vehicle.speed": 20.0}), UK.parent)[2]).columns
     assert slow["P1"][0] < imp["P1"][row] and slow["P2"][0] < imp["P2"][row]
 
 
@@ -179,7 +180,7 @@ def test_parametric_crossing_impacts_grow_with_the_nose_topping():
     doc = yaml.safe_load(path.read_text())
     p1, p2 = [], []
     for topping in (0.0045, 0.0052, 0.006):
-        imp = _run(_changed(doc, **{"contact.crossing.design.topping": topping}), path.parent)[2].impact_table().columns
+        imp = impact_table(_run(_changed(doc, **{"contact.crossing.design.topping": topping}), path.parent)[2]).columns
         p1.append(imp["P1"][0])
         p2.append(imp["P2"][0])
     assert np.all(np.diff(p1) > 0) and np.all(np.diff(p2) > 0)

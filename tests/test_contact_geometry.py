@@ -55,6 +55,7 @@ from vtirun.contact.tables import (
     linear_conicity,
     lookup,
 )
+from vtirun.io.simpack import read_simpack
 from vtirun.profiles import (
     Profile,
     TrackLayout,
@@ -63,7 +64,6 @@ from vtirun.profiles import (
     place_rails,
     place_wheels,
     rail_head,
-    read_simpack,
     s1002,
 )
 

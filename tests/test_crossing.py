@@ -38,6 +38,7 @@ from vtirun.profiles.crossing import (
     polygon_section,
     sections_from_polygons,
 )
+from vtirun.io.slices import read_slices
 from vtirun.profiles.parametric_crossing import CrossingDesign, parametric_crossing
 
 # the small .slcs writer of the slice-reader tests (tests/ is on sys.path under pytest)
@@ -53,7 +54,7 @@ LAYOUT = TrackLayout(inclination=None)  # cast crossings stand upright (thesis: 
 def uk() -> Crossing:
     if not SLCS.is_file():
         pytest.skip(f"reference data not present at {SLCS} (a fresh clone has no ../shared)")
-    return Crossing.read(SLCS)
+    return Crossing.from_slices(read_slices(SLCS))
 
 
 @pytest.fixture(scope="module")
@@ -409,7 +410,7 @@ def test_polygon_bad_input():
 # -- bad input ----------------------------------------------------------------------------
 
 def test_small_crossing_file(tmp_path):
-    c = Crossing.read(write_slices(tmp_path, [-1.0, 2.0]))
+    c = Crossing.from_slices(read_slices(write_slices(tmp_path, [-1.0, 2.0])))
     assert c.x == pytest.approx([-1.0, 2.0])
     # both slices are z = 0.01 i^2 mm at y = -20 + 4 i mm
     assert c.surface_at(0.5).at([-0.020, -0.016]) == pytest.approx([0.0, 1e-5], abs=1e-12)
@@ -418,7 +419,7 @@ def test_small_crossing_file(tmp_path):
 def test_out_of_order_slices(tmp_path):
     f = write_slices(tmp_path, [0.5, 0.2])
     with pytest.raises(ProfileError, match=r"slice 2 at x = 0\.2 m is not after slice 1 at x = 0\.5 m") as err:
-        Crossing.read(f)
+        Crossing.from_slices(read_slices(f))
     assert str(f) in str(err.value) and err.value.path == f
 
 
@@ -429,7 +430,7 @@ def test_duplicated_positions_and_too_few_slices(tmp_path):
     assert "mine.slcs" in str(err.value)
     f = write_slices(tmp_path, [0.0])
     with pytest.raises(ProfileError, match="at least 2 slices, got 1") as err:
-        Crossing.read(f)
+        Crossing.from_slices(read_slices(f))
     assert str(f) in str(err.value)
 
 
@@ -448,7 +449,7 @@ def test_slices_that_are_not_rails(tmp_path):
     f = write_slices(tmp_path, [0.0, 1.0])
     (tmp_path / "sl" / "s_2.txt").write_text("")
     with pytest.raises(ProfileError, match=r"slice 2 \(x = 1 m\): .*s_2\.txt: empty profile") as err:
-        Crossing.read(f)
+        Crossing.from_slices(read_slices(f))
     assert err.value.path == f
 
 

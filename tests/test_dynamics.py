@@ -7,7 +7,7 @@ import pytest
 from conftest import plain_line
 from vtirun.config.schema import Scenario
 from vtirun.model.receptance import equivalent_track
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import simulate
 
 JOINT = 12.0  # on a sleeper of the 0.6 m plain line

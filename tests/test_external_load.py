@@ -7,7 +7,7 @@ import scipy.sparse.linalg as spla
 from conftest import ROOT
 from vtirun.config import load
 from vtirun.model.receptance import load_vector
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import postprocess
 from vtirun.solver.coupled import solve
 

@@ -26,8 +26,8 @@ from typer.testing import CliRunner
 from conftest import plain_line
 from test_fuzz import Worker
 from vtirun.cli import app
-from vtirun.config import limits
-from vtirun.config.errors import ScenarioError
+from vtirun import limits
+from vtirun.errors import ScenarioError
 from vtirun.config.yamlsource import parse_yaml
 from vtirun.units import Q, to_si
 
@@ -352,7 +352,10 @@ def test_nul_byte_in_a_path(tmp_path):
 
 
 def test_profile_readers_refuse_devices_and_non_text(tmp_path):
-    from vtirun.profiles import ProfileError, read_simpack, read_slices, read_text
+    from vtirun.io.profile_text import read_text
+    from vtirun.io.simpack import read_simpack
+    from vtirun.io.slices import read_slices
+    from vtirun.profiles import ProfileError
 
     files = _hostile_files(tmp_path)
     for reader in (lambda p: read_text(p, "wheel"), read_simpack, read_slices):
@@ -463,7 +466,9 @@ def test_slices_naming_a_system_file_do_not_quote_it(tmp_path):
 
 
 def test_profile_lines_quoted_as_short_excerpts(tmp_path):
-    from vtirun.profiles import ProfileError, read_simpack, read_text
+    from vtirun.io.profile_text import read_text
+    from vtirun.io.simpack import read_simpack
+    from vtirun.profiles import ProfileError
 
     wheel = tmp_path / "wheel.txt"
     wheel.write_text("0 0\n1 1\n" + "secret " * 2000 + "\n2 2\n")

@@ -8,7 +8,7 @@ import scipy.sparse.linalg as spla
 
 from conftest import plain_line
 from vtirun.config.schema import Scenario
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.linalg import banded
 from vtirun.solver.coupled import free_response, solve, static_state
 from vtirun.solver.newmark import Newmark

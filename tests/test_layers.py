@@ -13,7 +13,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parents[1] / "vtirun"
 NUMERICS = ("model", "contact", "solver", "settlement", "linalg")
 #: what numerics may not import: files, scenarios, tables, commands and drivers
-FORBIDDEN = ("io", "cli", "config", "post", "result", "runner", "prepare", "prepare_profiles", "settle", "sweep",
+FORBIDDEN = ("io", "cli", "config", "post", "result", "runner", "build", "settle", "sweep",
              "calibrate")
 
 

@@ -9,7 +9,7 @@ from conftest import plain_line
 from vtirun.config.schema import RailDamping, Scenario
 from vtirun.model import excitation
 from vtirun.post.impact import impact, lowpass
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.linalg import banded
 
 

@@ -21,6 +21,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vtirun.io.simpack import read_simpack
+from vtirun.io.slices import read_slices
+from vtirun.io.profile_text import read_text
 from vtirun.profiles import (
     Profile,
     ProfileError,
@@ -31,9 +34,6 @@ from vtirun.profiles import (
     place_rails,
     place_wheels,
     rail_head,
-    read_simpack,
-    read_slices,
-    read_text,
     running_surfaces,
     s1002,
 )

@@ -11,7 +11,7 @@ from vtirun.cli import app
 from vtirun.config.schema import Scenario
 from vtirun.model import modes
 from vtirun.model.receptance import load_vector, peaks, receptance, static_stiffness
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.solver.coupled import free_response
 from vtirun.solver.newmark import Newmark
 

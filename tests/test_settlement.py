@@ -9,7 +9,7 @@ from conftest import plain_line
 from vtirun.cli import app
 from vtirun.config.schema import Law, Scenario
 from vtirun.post.settlement_table import rates
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import simulate
 from vtirun.settle import settle
 from vtirun.settlement.rates import resolve

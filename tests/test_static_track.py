@@ -6,7 +6,7 @@ from scipy.integrate import quad
 
 from conftest import plain_line
 from vtirun.config.schema import Scenario
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.linalg import banded
 from vtirun.solver.coupled import static_state
 

@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from conftest import plain_line
 from vtirun.cli import app
-from vtirun.config.errors import ScenarioError
+from vtirun.errors import ScenarioError
 from vtirun.io import hdf5, study
 from vtirun.sweep.execute import cases_of, load_sweep, run_sweep
 

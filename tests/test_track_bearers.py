@@ -10,7 +10,7 @@ from conftest import plain_line
 from vtirun.cli import app
 from vtirun.config import schema
 from vtirun.model import bearer
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.solver import coupled, supports
 
 VOID = 20  # the sleeper under the wheel's path in the middle of the run

@@ -22,6 +22,7 @@ from vtirun.runner import simulate
 from vtirun.settlement.laws import ValidityWarning
 from vtirun.settlement.rates import resolve
 from vtirun.solver.coupled import Diverged
+from vtirun.post.run_tables import sleeper_table, wheel_table
 
 runner = CliRunner()
 
@@ -69,7 +70,7 @@ def test_diverged_case_is_recorded_as_failed_in_a_sweep(tmp_path):
 def test_a_nan_anywhere_stops_the_kernel():
     """The independent check: a NaN put into the state by hand (not by the scheme) stops
     the loop at the next step, with the step in the error."""
-    from vtirun.prepare import prepare
+    from vtirun.build import prepare
     from vtirun.solver import coupled
 
     prep = prepare(Scenario.model_validate(plain_line(**{"solver.distance": 0.2})))
@@ -142,7 +143,7 @@ def test_summaries_exclude_the_lead_in(rough_run):
     r, _ = rough_run
     after = r.time >= r.lead_in_time
     np.testing.assert_array_equal(r.max_raw, r.contact_force[after].max(axis=0))
-    assert "lead-in" in r.wheel_table().title and "lead-in" in r.sleeper_table().title
+    assert "lead-in" in wheel_table(r).title and "lead-in" in sleeper_table(r).title
 
 
 def test_explicit_lead_in_reaching_an_event_is_refused(tmp_path):

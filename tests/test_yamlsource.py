@@ -7,7 +7,8 @@ import pytest
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from vtirun.config.errors import Problem, ScenarioError, format_path, from_validation_error
+from vtirun.errors import Problem, ScenarioError, format_path
+from vtirun.config.errors import from_validation_error
 from vtirun.config.yamlsource import YamlSource, load_yaml, parse_yaml
 from vtirun.units import Q
 

@@ -14,6 +14,7 @@ from typing import Annotated
 import typer
 
 from vtirun import __version__
+from vtirun.post.run_tables import run_tables
 
 def _mapped(func):
     """The package's two error kinds mapped to their exit codes in one place: an
@@ -73,7 +74,7 @@ def _fail(message: str, code: int = 2):
 
 def _load(path: Path):
     from vtirun.config import load
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
 
     try:
         return load.load(path)
@@ -83,8 +84,8 @@ def _load(path: Path):
 
 def _prepared(scenario: Path, output: Path | None = None):
     """Scenario, its source and the prepared run, or exit 2; checks the output folder."""
-    from vtirun.config.errors import ScenarioError
-    from vtirun.prepare import prepare
+    from vtirun.errors import ScenarioError
+    from vtirun.build import prepare
 
     sc, source = _load(scenario)
     try:
@@ -115,13 +116,7 @@ def _render(tables, fmt: Format) -> str:
 
 
 def _tables(result, which: Which):
-    pick = {"wheels": result.wheel_table, "impacts": result.impact_table, "sleepers": result.sleeper_table,
-            "supports": result.support_table, "bearers": result.bearer_table, "contact": result.contact_table}
-    names = [which.value] if which is not Which.all else ["wheels", "impacts", "sleepers"] + (
-        ["supports"] if result.supports is not None and result.supports["nonlinear"].any() else []) + (
-        ["bearers"] if result.bearers is not None else []) + (
-        ["contact"] if result.contact_summary is not None else [])
-    return [pick[n]() for n in names]
+    return run_tables(result, None if which is Which.all else [which.value])
 
 
 @app.command()
@@ -191,7 +186,7 @@ def sweep(
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
         TimeRemainingColumn
 
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
     from vtirun.post.table import Table
     from vtirun.sweep.execute import cases_of, load_sweep, run_sweep
     from vtirun.sweep.expand import count_cases
@@ -300,9 +295,9 @@ def receptance(
     from vtirun.model import modes
     from vtirun.model import receptance as rc
     from vtirun.post.table import Table
-    from vtirun.prepare import RAIL
+    from vtirun.build.track import RAIL
 
-    from vtirun.config import limits
+    from vtirun import limits
 
     for name, value in (("--fmin", fmin), ("--fmax", fmax), ("--df", df), ("--at", at)):
         if not np.isfinite(value):
@@ -388,7 +383,7 @@ class PlotKind(str, Enum):
 def _laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: str | None = None):
     """Laws (LawUse) and traffic for settlement output: --law, else the stored scenario's block."""
     from vtirun.config import load
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
     from vtirun.config.schema import Law
     from vtirun.io import hdf5
     from vtirun.post import settlement_table as st
@@ -505,7 +500,7 @@ def report(
     if run is not None:
         s = run.summary()
         uses, traffic = _laws_and_traffic(result_file, s, None)
-        tables = [s.wheel_table(), s.impact_table(), s.sleeper_table()]
+        tables = run_tables(s, ["wheels", "impacts", "sleepers"])
         wheels = sorted(set(run.impact_wheel.tolist())) or [0]
         figs = [rp.png_data(lambda f, w=w: plots.contact_force(run, w, f)) for w in wheels]
         figs += [rp.png_data(lambda f: plots.trajectory(run, wheels[0], f)),
@@ -572,7 +567,7 @@ def calibrate_trackbed(
 
     from vtirun.calibrate import trackbed as tb
     from vtirun.calibrate.run import calibrated_yaml, trackbed_model
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
     from vtirun.io.measured import SIDES, read_per_end
     from vtirun.io.text import write_text
     from vtirun.post.table import Table
@@ -646,7 +641,7 @@ def calibrate_settlement(
     import yaml
 
     from vtirun.calibrate.settlement import fit_law
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
     from vtirun.io import hdf5
     from vtirun.io.measured import SIDES, read_per_end
     from vtirun.io.text import write_text
@@ -697,34 +692,6 @@ def calibrate_settlement(
     typer.echo(_render([coeffs, resid], fmt))
 
 
-def _read_recording(path: Path) -> tuple:
-    """CSV with columns x [m], cess, 6ft (top level); one clear error per problem."""
-    import csv
-    import io
-
-    import numpy as np
-
-    from vtirun.io.text import read_input
-
-    text = read_input(path, "recording CSV file")  # InputFileError: exit 2, naming the file
-    try:
-        with io.StringIO(text, newline="") as fh:
-            rows = [r for r in csv.DictReader(line for line in fh if not line.startswith("#"))]
-    except csv.Error as exc:
-        _fail(f"{path}: not a CSV file ({str(exc)[:80]})")
-    if not rows or not {"x", "cess", "6ft"} <= set(rows[0]):
-        _fail(f"{path}:1: the header needs the columns x, cess, 6ft")
-    try:
-        a = np.array([[float(r["x"]), float(r["cess"]), float(r["6ft"])] for r in rows])
-    except (TypeError, ValueError):
-        _fail(f"{path}: a value is not a number")
-    if not np.all(np.isfinite(a)):
-        _fail(f"{path}: a value is not a finite number")
-    if a.shape[0] < 2 or np.any(np.diff(a[:, 0]) <= 0):
-        _fail(f"{path}: x must increase strictly over at least two rows")
-    return a[:, 0], a[:, 1], a[:, 2]
-
-
 @calibrate_app.command("rates")
 def calibrate_rates(
     early: Annotated[Path, typer.Argument(help="first top-level recording CSV: x [m], cess, 6ft", dir_okay=False)],
@@ -739,15 +706,16 @@ def calibrate_rates(
     import numpy as np
 
     from vtirun.calibrate.settlement import rates_from_recordings
+    from vtirun.io.measured import read_recording
     from vtirun.io.text import write_text
-    from vtirun.prepare import sleeper_positions
+    from vtirun.build.track import sleeper_positions
 
     if positive not in ("up", "down"):
         _fail("--positive: give up or down")
     sc, _ = _load(scenario)
     xs = sleeper_positions(sc.track.sleepers)
-    xa, ca, sa = _read_recording(early)
-    xb, cb, sb = _read_recording(late)
+    xa, ca, sa = read_recording(early)
+    xb, cb, sb = read_recording(late)
     try:
         rates = [rates_from_recordings(xa, a, xb, b, days, xs, positive == "up") for a, b in ((ca, cb), (sa, sb))]
     except ValueError as exc:
@@ -772,7 +740,8 @@ def bearer(
     import pydantic
 
     from vtirun.config.bearer_schema import BearerStudy
-    from vtirun.config.errors import ScenarioError, from_validation_error
+    from vtirun.errors import ScenarioError
+    from vtirun.config.errors import from_validation_error
     from vtirun.config.yamlsource import load_yaml
     from vtirun.model import bearer as br
     from vtirun.post.table import Table
@@ -860,7 +829,7 @@ def table_forces(
     found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
     if found != hdf5.STUDY_FORMAT:
         summary = hdf5.read_run_summary(result_file, command)
-        typer.echo(_render([summary.wheel_table(), summary.impact_table()], fmt))
+        typer.echo(_render(run_tables(summary, ["wheels", "impacts"]), fmt))
         return
     t, summaries = study.read_all(result_file, command)
     unknown = [p for p in by or [] if p not in t.params]
@@ -881,7 +850,7 @@ def table_settlement(
 ):
     """Settlement of a fresh track per sleeper end (run) or along the panel per case (study)."""
     from vtirun.config import load
-    from vtirun.config.errors import ScenarioError
+    from vtirun.errors import ScenarioError
     from vtirun.config.schema import Law
     from vtirun.io import hdf5
     from vtirun.post import settlement_table as st

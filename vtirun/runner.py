@@ -15,7 +15,7 @@ from vtirun.config import load as config_load
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource
 from vtirun.post.impact import impact, lowpass
-from vtirun.prepare import Prepared, prepare
+from vtirun.build import Prepared, prepare
 from vtirun.result import Result
 from vtirun.linalg import banded
 from vtirun.solver.coupled import Solution, solve

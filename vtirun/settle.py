@@ -11,7 +11,7 @@ from vtirun.config.schema import Scenario
 from vtirun.errors import InputError, NumericalFailure
 from vtirun.model import excitation, span
 from vtirun.model.track import Z
-from vtirun.prepare import Prepared
+from vtirun.build import Prepared
 from vtirun.result import RunSummary
 from vtirun import runner
 from vtirun.settlement import loop, rates, traffic

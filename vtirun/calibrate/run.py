@@ -10,7 +10,7 @@ import yaml
 
 from vtirun.config import schema
 from vtirun.config.yamlsource import YamlSource
-from vtirun.prepare import prepare
+from vtirun.build import prepare
 from vtirun.runner import run
 
 

@@ -5,7 +5,7 @@ Every quantity may be a plain number in SI units or a string with units
 unit named in brackets in its description. Models are frozen and refuse
 unknown keys. Cross-field checks that need the assembled model (the vehicle
 must start on the track, the time step must resolve the contact) live in
-:mod:`vtirun.prepare`.
+:mod:`vtirun.build`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, model_validator
 
-from vtirun.config import limits as _limits
+from vtirun import limits as _limits
 from vtirun.units import FORCE_OR_MASS, Q, excerpt
 
 
@@ -33,7 +33,7 @@ _CURRENT_LIMITS: contextvars.ContextVar[dict | None] = contextvars.ContextVar("v
 
 
 def current_limits() -> dict:
-    """The effective limits (vtirun.config.limits) of the scenario being validated."""
+    """The effective limits (vtirun.limits) of the scenario being validated."""
     return _CURRENT_LIMITS.get() or _limits.resolve()
 
 
@@ -50,7 +50,7 @@ def _over(name: str, count: int, what: str) -> str | None:
 
 
 class Limits(Strict):
-    """Size limits of this file (see vtirun.config.limits and the README's "Input limits"):
+    """Size limits of this file (see vtirun.limits and the README's "Input limits"):
     each raises (or lowers) the default, or the value of the VTIRUN_LIMITS environment variable."""
 
     list_length: int | None = Field(None, ge=1, le=BIG_INT, description="items in any one list")
@@ -750,7 +750,7 @@ class Scenario(Strict):
     solver: Solver
     output: Output = Output()
     settlement: Settlement | None = None
-    limits: Limits = Field(Limits(), description="size limits (vtirun.config.limits), e.g. {steps: 5000000}")
+    limits: Limits = Field(Limits(), description="size limits (vtirun.limits), e.g. {steps: 5000000}")
 
     @model_validator(mode="wrap")
     @classmethod

@@ -13,7 +13,7 @@ Every failure is raised as a :class:`~vtirun.config.errors.ScenarioError`
 with one problem naming the file and, when known, the line.
 
 Hostile documents are refused before they cost time or memory (limits of
-:mod:`vtirun.config.limits`): a file larger than ``yaml_mb``, nesting deeper than
+:mod:`vtirun.limits`): a file larger than ``yaml_mb``, nesting deeper than
 ``yaml_depth`` (checked while composing, and again with aliases followed), more
 than ``yaml_values`` values once aliases are expanded (a "billion laughs" is
 counted over the shared nodes in linear time, never expanded), and a list
@@ -29,8 +29,9 @@ from typing import Any
 
 import yaml
 
-from vtirun.config import limits as _limits
-from vtirun.config.errors import Path, Problem, ScenarioError, excerpt
+from vtirun import limits as _limits
+from vtirun.errors import Path, Problem, ScenarioError
+from vtirun.units import excerpt
 
 __all__ = ["YamlSource", "load_yaml", "parse_yaml"]
 

@@ -27,12 +27,12 @@ def read_input(path: str | os.PathLike, what: str = "file", limit: str = "file_m
 
     A path with a NUL byte, a missing file, a directory, a device or pipe (such as
     /dev/zero, which never ends), a file larger than ``limit_mb`` (default: the
-    limit named ``limit`` in :mod:`vtirun.config.limits`), bytes that are not UTF-8, or
+    limit named ``limit`` in :mod:`vtirun.limits`), bytes that are not UTF-8, or
     a NUL character are refused with :class:`InputFileError` naming the file and,
     for decoding errors, the line and column. Messages never quote the file's
     content. A leading byte-order mark is dropped.
     """
-    from vtirun.config import limits
+    from vtirun import limits
 
     name = os.fsdecode(path) if isinstance(path, (bytes, os.PathLike)) else str(path)
     if "\x00" in name:

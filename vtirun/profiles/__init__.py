@@ -8,8 +8,9 @@ origin at the taping line, rail origin at the crown top); see
 for placing them in the track frame.
 
 * :class:`Profile`, :class:`ProfileError`, :func:`parse_inclination`
-* readers: :func:`read_simpack` (.prw/.prr), :func:`read_text` (two columns),
-  :func:`read_slices` (.slcs/.slcw) -> :class:`SliceSet`
+* :class:`SliceSet` (profiles along x); the file readers are in :mod:`vtirun.io`
+  (``simpack.read_simpack`` .prw/.prr, ``profile_text.read_text`` two columns,
+  ``slices.read_slices`` .slcs/.slcw)
 * built-ins: :func:`s1002`, :func:`conical_wheel`, :func:`rail_head` (60E1, 56E1)
 * :func:`running_surfaces` (wing rail and nose in one slice)
 * :class:`TrackLayout`, :func:`gauge_point`, :func:`place_rails`, :func:`place_wheels`
@@ -24,14 +25,12 @@ from vtirun.profiles.polyline import Profile, ProfileError, parse_inclination
 from vtirun.profiles.rails import RAIL_HEADS, RailHead, rail_head
 from vtirun.profiles.s1002 import s1002
 from vtirun.profiles.segments import running_surfaces
-from vtirun.profiles.simpack import read_simpack
-from vtirun.profiles.slices import SliceSet, read_slices
-from vtirun.profiles.text import read_text
+from vtirun.profiles.sliceset import SliceSet
 from vtirun.profiles.track import Sides, TrackLayout, gauge_point, place_rails, place_wheels
 
 __all__ = [
     "Profile", "ProfileError", "parse_inclination",
-    "read_simpack", "read_text", "read_slices", "SliceSet",
+    "SliceSet",
     "s1002", "conical_wheel", "rail_head", "RailHead", "RAIL_HEADS",
     "running_surfaces",
     "TrackLayout", "Sides", "gauge_point", "place_rails", "place_wheels",

@@ -1,7 +1,7 @@
 """A crossing's rail top surface at any position along the track, and its section properties.
 
 A crossing is given as cross-sections ("slices") of the crossing rail at
-increasing positions: measured ones (:func:`vtirun.profiles.read_slices`, e.g.
+increasing positions: measured ones (:func:`vtirun.io.slices.read_slices`, e.g.
 the UK 56E1 1:9.25 cast crossing) or designed ones
 (:mod:`vtirun.profiles.parametric_crossing`). :class:`Crossing` turns them into
 the running surface at any x, the input of the wheel-rail contact search.
@@ -79,7 +79,6 @@ interpolates linearly between stations (:func:`vtirun.model.rails.section_field`
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -89,7 +88,7 @@ from scipy.interpolate import PchipInterpolator
 from vtirun.model.rails import SectionTable
 from vtirun.profiles.polyline import Profile, ProfileError
 from vtirun.profiles.segments import FLANGEWAY_DEPTH, running_surfaces
-from vtirun.profiles.slices import SliceSet, read_slices
+from vtirun.profiles.sliceset import SliceSet
 from vtirun.profiles.track import Sides, TrackLayout, gauge_point, place_rails
 
 # Depth [m] below the crown that stands for "no material": below any flangeway
@@ -189,13 +188,6 @@ class Crossing:
     def from_slices(cls, slices: SliceSet, **options) -> "Crossing":
         """A Crossing from a :class:`SliceSet` (options as for the constructor)."""
         return cls(slices.x, slices.profiles, source=slices.source, **options)
-
-    @classmethod
-    def read(cls, path, units: str = "m", *, max_slices: float = math.inf, max_mb: float | None = None,
-             **options) -> "Crossing":
-        """A Crossing from a CONTACT ``.slcs`` file (:func:`read_slices`; its
-        checks, limits and messages apply), profile files in ``units``."""
-        return cls.from_slices(read_slices(path, units, max_slices=max_slices, max_mb=max_mb), **options)
 
     def __repr__(self) -> str:
         src = f", source={str(self.source)!r}" if self.source else ""

@@ -78,7 +78,7 @@ from scipy.optimize import brentq
 from vtirun.profiles.crossing import GRID_STEP, Crossing
 from vtirun.profiles.polyline import Profile, ProfileError, parse_inclination
 from vtirun.profiles.rails import rail_head
-from vtirun.profiles.slices import SliceSet
+from vtirun.profiles.sliceset import SliceSet
 from vtirun.profiles.track import gauge_point
 
 # Slices placed this far [m] on the other side of each jump in the geometry

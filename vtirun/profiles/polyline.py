@@ -73,18 +73,6 @@ def excerpt(text: str, limit: int = 40) -> str:
     return _excerpt(text, limit)
 
 
-def read_profile_text(path, max_mb: float | None = None) -> str:
-    """The text of a profile or slices file, checked first (a regular UTF-8 text
-    file within the ``file_mb`` limit, or ``max_mb``); ProfileError otherwise."""
-    from vtirun.io.text import InputFileError, read_input
-
-    try:
-        return read_input(path, "profile file", limit_mb=max_mb)
-    except InputFileError as exc:
-        reason = f"{exc.reason} ({exc.detail})" if exc.detail else exc.reason
-        raise ProfileError(reason, exc.path, exc.line) from None
-
-
 def parse_inclination(value) -> float:
     """The slope tan(angle) [-] of an inclination given as ``"1:20"``, ``"1:40"``,
     ``"none"``/``None``/0, or a number that is already the slope (1/20 = 0.05)."""

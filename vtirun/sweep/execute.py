@@ -15,7 +15,8 @@ import numpy as np
 import pydantic
 import yaml
 
-from vtirun.config.errors import ScenarioError, from_validation_error
+from vtirun.errors import ScenarioError
+from vtirun.config.errors import from_validation_error
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource, load_yaml
 from vtirun.io import study
@@ -76,7 +77,7 @@ def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
     if parent_pid is not None:
         orphans.exit_with(parent_pid)
 
-    from vtirun.prepare import prepare
+    from vtirun.build import prepare
     from vtirun.runner import run
 
     t0 = time.perf_counter()

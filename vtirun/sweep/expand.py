@@ -24,8 +24,10 @@ import numpy as np
 import pydantic
 from scipy.stats import qmc
 
-from vtirun.config import limits as _limits
-from vtirun.config.errors import Problem, ScenarioError, excerpt, line_of
+from vtirun import limits as _limits
+from vtirun.errors import Problem, ScenarioError
+from vtirun.units import excerpt
+from vtirun.config.errors import line_of
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource
 from vtirun.sweep.spec import Axis, Sweep
@@ -148,7 +150,7 @@ def count_cases(sweep: Sweep, source: YamlSource | None = None) -> int:
     """The number of cases the sweep expands to (at most: identical cases are
     merged), found from the axes alone, before anything is expanded; raises
     ScenarioError naming the axis for a range that cannot be counted, zip axes of
-    unequal length, or more cases than the ``cases`` limit (vtirun.config.limits;
+    unequal length, or more cases than the ``cases`` limit (vtirun.limits;
     ``--yes`` does not pass it)."""
     problems = _Problems(source)
     counts = []
@@ -171,7 +173,7 @@ def count_cases(sweep: Sweep, source: YamlSource | None = None) -> int:
     limit = _limits.resolve(sweep.limits)["cases"]
     if total > limit:
         key = ("samples",) if sweep.combine in ("random", "lhs") else ("axes",)
-        shown = f"{total:,}" if total < 10**30 else f"more than 10^30"
+        shown = f"{total:,}" if total < 10**30 else "more than 10^30"
         problems.add(key, f"the sweep has {shown} cases ({' x '.join(map(str, counts[:8]))}"
                      f"{' x ...' if len(counts) > 8 else ''} for {sweep.combine}), more than the limit of "
                      f"{limit:,.0f}, even with --yes ({_limits.how_to_raise('cases')})")

@@ -13,14 +13,26 @@ from pathlib import Path
 
 import numpy as np
 
-from vtirun.config import limits, schema
+from vtirun import limits
+from vtirun.config import schema
 from vtirun.contact import track_table as tt
 from vtirun.contact.creep import combined_elastic_constants
 from vtirun.contact.geometry import ContactGeometryError
+from vtirun.io.profile_text import read_text
+from vtirun.io.simpack import read_simpack
+from vtirun.io.slices import read_slices
 from vtirun.io.table_cache import FileTableCache
 from vtirun.model import excitation
-from vtirun.profiles import (Crossing, CrossingDesign, ProfileError, TrackLayout, parametric_crossing, place_rails,
-                             rail_head, read_simpack, read_text, s1002)
+from vtirun.profiles import (
+    Crossing,
+    CrossingDesign,
+    ProfileError,
+    TrackLayout,
+    parametric_crossing,
+    place_rails,
+    rail_head,
+    s1002,
+)
 from vtirun.solver.contact_outputs import FIELDS
 from vtirun.solver.problem import Contact3D
 
@@ -50,7 +62,8 @@ def _crossing(spec: schema.CrossingSpec, base_dir: Path, check, max_slices: floa
     options = {"hand": spec.hand, "direction": spec.direction}
     try:
         if spec.slices is not None:
-            return Crossing.read((base_dir / spec.slices).resolve(), max_slices=max_slices, max_mb=max_mb, **options)
+            slices = read_slices((base_dir / spec.slices).resolve(), max_slices=max_slices, max_mb=max_mb)
+            return Crossing.from_slices(slices, **options)
         d = spec.design
         design = CrossingDesign(n=d.n, topping=d.topping, topping_length=d.topping_length, wing_rise=d.wing_rise,
                                 flangeway=d.flangeway, nose_tip=d.nose_tip)

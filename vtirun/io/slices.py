@@ -34,51 +34,16 @@ from __future__ import annotations
 import io
 import math
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from vtirun.profiles.polyline import Profile, ProfileError, excerpt, read_profile_text
-from vtirun.profiles.text import read_text
+from vtirun.io.profile_text import read_profile_text, read_text
+from vtirun.profiles.polyline import ProfileError, excerpt
+from vtirun.profiles.sliceset import SliceSet
 
 KIND_OF_SUFFIX = {".slcs": "rail", ".slcw": "wheel"}
 _SLICE_LINE = re.compile(r"""^\s*([^\s,]+)\s*,?\s*(['"])(.+?)\2\s*$""")
-
-
-@dataclass(frozen=True, eq=False)
-class SliceSet:
-    """Cross-sections along the track: positions x (m,) [m], strictly
-    increasing, and one Profile per position; ``source`` the slices file."""
-
-    x: np.ndarray
-    profiles: tuple[Profile, ...]
-    source: Path | None = None
-
-    def __post_init__(self):
-        x = np.array(self.x, dtype=float)
-        profiles = tuple(self.profiles)
-        if x.ndim != 1 or x.size != len(profiles) or x.size == 0:
-            raise ProfileError(f"a slice set needs one position per profile, got {x.size} "
-                               f"positions and {len(profiles)} profiles", self.source)
-        bad = np.flatnonzero(np.diff(x) <= 0.0)
-        if bad.size:
-            i = int(bad[0])
-            raise ProfileError(f"slice positions must increase: slice {i + 2} at x = {x[i + 1]:.6g} m "
-                               f"follows x = {x[i]:.6g} m", self.source)
-        x.setflags(write=False)
-        object.__setattr__(self, "x", x)
-        object.__setattr__(self, "profiles", profiles)
-
-    def __len__(self) -> int:
-        return len(self.profiles)
-
-    def __iter__(self):
-        return iter(zip(self.x, self.profiles))
-
-    def __repr__(self) -> str:
-        return (f"SliceSet({len(self)} slices, x {self.x[0]:.4g}..{self.x[-1]:.4g} m, "
-                f"source={str(self.source)!r})")
 
 
 def _value_lines(path: Path, max_mb: float | None = None):
@@ -118,10 +83,10 @@ def read_slices(path, units: str = "m", *, max_slices: float = math.inf, max_mb:
     header, a missing or unreadable slice file, fewer slice lines than NSLC,
     or positions that do not increase; errors inside a slice file name that
     file and line too. NSLC may be at most ``max_slices``, and the slice files
-    together at most ``max_mb`` (default: the ``file_mb`` limit, vtirun.config.limits):
+    together at most ``max_mb`` (default: the ``file_mb`` limit, vtirun.limits):
     the same file may be named by every slice.
     """
-    from vtirun.config import limits
+    from vtirun import limits
 
     path = Path(path)
     kind = KIND_OF_SUFFIX.get(path.suffix.lower(), "rail")

@@ -23,9 +23,20 @@ from pathlib import Path
 import numpy as np
 
 from vtirun.profiles.checks import build_profile, length_factor
-from vtirun.profiles.polyline import Profile, ProfileError, excerpt, read_profile_text
+from vtirun.io.text import InputFileError, read_input
+from vtirun.profiles.polyline import Profile, ProfileError, excerpt
 
 _SPLIT = re.compile(r"[\s,;]+")
+
+
+def read_profile_text(path, max_mb: float | None = None) -> str:
+    """The text of a profile or slices file, checked first (a regular UTF-8 text
+    file within the ``file_mb`` limit, or ``max_mb``); ProfileError otherwise."""
+    try:
+        return read_input(path, "profile file", limit_mb=max_mb)
+    except InputFileError as exc:
+        reason = f"{exc.reason} ({exc.detail})" if exc.detail else exc.reason
+        raise ProfileError(reason, exc.path, exc.line) from None
 
 
 def _numbers(fields: list[str]) -> list[float] | None:
@@ -43,7 +54,7 @@ def read_text(path, kind: str, units: str = "mm", *, name: str | None = None,
     Raises :class:`ProfileError` naming the file and line for a line that is
     not two numbers, an empty file, too few points or points not monotonic in y,
     and for a file that is not a regular UTF-8 text file of at most ``max_mb``
-    (default: the ``file_mb`` limit, vtirun.config.limits).
+    (default: the ``file_mb`` limit, vtirun.limits).
     """
     path = Path(path)
     scale = length_factor(units, path)

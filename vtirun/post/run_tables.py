@@ -1,0 +1,127 @@
+"""The tables of a run's summary (``vtirun summary``, ``report``, ``table forces``):
+one function per table, each taking a :class:`~vtirun.result.RunSummary` and giving a
+:class:`~vtirun.post.table.Table` with display units."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vtirun.post.table import Table
+from vtirun.result import RunSummary
+
+
+def wheel_table(s: RunSummary) -> Table:
+    """Per wheel: its static load and the largest and smallest contact force after the lead-in."""
+    n_w = s.wheel_rail.size
+    rail = np.array(["left", "right"])[s.wheel_rail]
+    cols = {
+        "wheel": np.arange(n_w), "wheelset": s.wheel_set, "rail": rail,
+        "static": s.static_wheel_load,
+        "max_raw": s.max_raw, "max_filtered": s.max_filtered, "min_filtered": s.min_filtered,
+    }
+    units = {"static": "kN", "max_raw": "kN", "max_filtered": "kN", "min_filtered": "kN"}
+    where = f" after the {s.lead_in:g} m lead-in" if s.lead_in > 0 else ""
+    return Table(f"Contact force per wheel{where}", cols, units, {k: 1e-3 for k in units})
+
+
+def support_table(s: RunSummary) -> Table:
+    """The trackbed springs that can lift off or hang over a gap, with their events."""
+    sp_ = s.supports or {}
+    pick = np.flatnonzero(sp_.get("nonlinear", np.zeros(0)) > 0)
+    names = np.array(s.side_names())
+    cols = {"sleeper": sp_["sleeper"][pick] if pick.size else pick,
+            "side": names[sp_["side"][pick]] if pick.size else np.array([], str),
+            **{k: sp_[k][pick] if pick.size else np.zeros(0) for k in
+               ("y", "gap", "preload", "max_compression", "max_force", "min_force", "lift_offs", "gap_closures",
+                "first_closure_time")}}
+    units = {"y": "m", "gap": "mm", "preload": "kN", "max_compression": "mm", "max_force": "kN",
+             "min_force": "kN", "first_closure_time": "ms"}
+    scale = {"gap": 1e3, "preload": 1e-3, "max_compression": 1e3, "max_force": 1e-3, "min_force": 1e-3,
+             "first_closure_time": 1e3}
+    return Table("Tensionless and voided trackbed springs (force relative to rest)", cols, units, scale)
+
+
+def bearer_table(s: RunSummary) -> Table:
+    """Per beam bearer: the largest deflection, bending moments and stresses."""
+    b = s.bearers or {}
+    ns = np.unique(b.get("node_sleeper", np.zeros(0, int)))
+
+    def per(key, arr, fn):
+        return np.array([fn(arr[b[key] == s]) for s in ns]) if ns.size else np.zeros(0)
+
+    cols = {"sleeper": ns, "x": s.sleeper_x[ns] if ns.size else np.zeros(0),
+            "max_deflection": per("node_sleeper", b.get("max_deflection"), np.max),
+            "max_sagging": per("element_sleeper", b.get("max_moment"), np.max),
+            "max_hogging": per("element_sleeper", b.get("min_moment"), lambda a: -np.min(a)),
+            "max_tension": per("element_sleeper", b.get("max_stress"), np.max),
+            "max_compression": per("element_sleeper", b.get("min_stress"), lambda a: -np.min(a))}
+    units = {"x": "m", "max_deflection": "mm", "max_sagging": "kN*m", "max_hogging": "kN*m",
+             "max_tension": "MPa", "max_compression": "MPa"}
+    scale = {"max_deflection": 1e3, "max_sagging": 1e-3, "max_hogging": 1e-3, "max_tension": 1e-6,
+             "max_compression": 1e-6}
+    return Table("Beam bearers: maxima over the run (bottom-fibre stress, tension positive)", cols, units, scale)
+
+
+def contact_table(s: RunSummary) -> Table:
+    """Per wheel: the 3-D contact's extremes and the rail damage indicators."""
+    c = s.contact_summary or {}
+    n = s.wheel_rail.size if c else 0
+    rail = np.array(["left", "right"])[s.wheel_rail] if n else np.array([], str)
+    cols = {"wheel": np.arange(n), "rail": rail,
+            **{k: c.get(k, np.zeros(0)) for k in ("max_normal_force", "max_lateral_force", "max_peak_pressure",
+                                                 "max_t_gamma", "max_rcf_damage", "max_fatigue_index",
+                                                 "max_radius_difference", "min_y_rail", "max_y_rail")}}
+    units = {"max_normal_force": "kN", "max_lateral_force": "kN", "max_peak_pressure": "MPa",
+             "max_t_gamma": "N", "max_radius_difference": "mm", "min_y_rail": "mm", "max_y_rail": "mm"}
+    scale = {"max_normal_force": 1e-3, "max_lateral_force": 1e-3, "max_peak_pressure": 1e-6,
+             "max_radius_difference": 1e3, "min_y_rail": 1e3, "max_y_rail": 1e3}
+    return Table("Wheel-rail contact (3-D): maxima over the run; RCF damage per pass (WLRM), surface "
+                 "fatigue index (>= 0: ratchetting)", cols, units, scale)
+
+
+def impact_table(s: RunSummary) -> Table:
+    """Per (wheel, impact event): P1 and P2, their times and their ratio to the static load."""
+    rail = np.array(["left", "right"])[s.wheel_rail[s.impact_wheel]] if s.impact_wheel.size else np.array([], str)
+    cols = {"wheel": s.impact_wheel, "rail": rail, "event_x": s.impact_x,
+            "P1": s.p1, "t_P1": s.t_p1, "P2": s.p2, "t_P2": s.t_p2,
+            "P1/static": s.p1 / s.static_wheel_load[s.impact_wheel],
+            "P2/static": s.p2 / s.static_wheel_load[s.impact_wheel]}
+    units = {"event_x": "m", "P1": "kN", "t_P1": "ms", "P2": "kN", "t_P2": "ms"}
+    scale = {"P1": 1e-3, "P2": 1e-3, "t_P1": 1e3, "t_P2": 1e3}
+    blank = " (blank: the run ends within the event's window)" if np.isnan(s.p2).any() else ""
+    return Table(f"P1/P2 impact forces (P2 low-pass {s.filter_cutoff:g} Hz){blank}", cols, units, scale)
+
+
+def sleeper_table(s: RunSummary) -> Table:
+    """Per sleeper end: the envelopes (displacement, velocity, acceleration, ballast force,
+    energy and power) and whether the end is in the loaded span."""
+    n_s = s.sleeper_x.size
+    names = np.array(s.side_names())
+    e = s.envelopes
+    cols = {"sleeper": np.repeat(np.arange(n_s), 2), "x": np.repeat(s.sleeper_x, 2),
+            "side": np.tile(names, n_s),
+            "displacement": e["max_displacement"], "velocity": e["max_velocity"],
+            "acceleration": e["max_acceleration"], "ballast_force": e["max_ballast_force"],
+            "ballast_energy": e["max_ballast_energy"], "dissipated": e["dissipated_energy"],
+            "ballast_power": e["max_ballast_power"],
+            "loaded": np.where(s.loaded_ends(), "yes", "no").astype(object)}
+    units = {"x": "m", "displacement": "mm", "velocity": "mm/s", "acceleration": "m/s^2",
+             "ballast_force": "kN", "ballast_energy": "J", "dissipated": "J", "ballast_power": "W"}
+    scale = {"displacement": 1e3, "velocity": 1e3, "ballast_force": 1e-3}
+    return Table(f"Sleeper ends: maxima over the run ({s.span_note()})", cols, units, scale)
+
+
+#: name (as ``vtirun summary --table``) -> the function that builds it
+TABLES = {"wheels": wheel_table, "impacts": impact_table, "sleepers": sleeper_table,
+          "supports": support_table, "bearers": bearer_table, "contact": contact_table}
+
+
+def run_tables(s: RunSummary, names: list[str] | None = None) -> list[Table]:
+    """The named tables of a run, or (``names`` None) every table that applies to it:
+    wheels, impacts and sleepers always; supports, bearers and contact where the run has them."""
+    if names is None:
+        names = ["wheels", "impacts", "sleepers"] + (
+            ["supports"] if s.supports is not None and s.supports["nonlinear"].any() else []) + (
+            ["bearers"] if s.bearers is not None else []) + (
+            ["contact"] if s.contact_summary is not None else [])
+    return [TABLES[n](s) for n in names]
