@@ -51,7 +51,7 @@ import numpy as np
 
 from vtirun.config.schema import Scenario
 from vtirun.build import prepare
-from vtirun.runner import postprocess
+from vtirun.post.solution import postprocess
 from vtirun.linalg import banded
 from vtirun.solver.coupled import solve
 

@@ -19,7 +19,7 @@ import yaml
 
 from vtirun.config.schema import Scenario
 from vtirun.build import prepare
-from vtirun.runner import postprocess
+from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 from vtirun.post.run_tables import impact_table
 

@@ -53,7 +53,7 @@ sys.path.insert(0, str(ROOT))
 
 from vtirun.config import load as cload  # noqa: E402
 from vtirun.build import prepare  # noqa: E402
-from vtirun.runner import postprocess  # noqa: E402
+from vtirun.post.solution import postprocess  # noqa: E402
 from vtirun.solver.coupled import solve  # noqa: E402
 
 CFG = ROOT / "configs"

@@ -19,6 +19,7 @@ import json
 
 import numpy as np
 
+from vtirun import bearer_study as bs
 from vtirun.model import bearer as br
 
 COLUMNS = ("cess load", "6ft load", "6ft end")
@@ -29,17 +30,17 @@ def percent(row: np.ndarray, flexible: np.ndarray) -> np.ndarray:
 
 
 def main() -> int:
-    ours = br.table_6_6()
-    others = {"roll = sum k d (the thesis's words taken literally)": br.table_6_6(roll="k d"),
-              "semi-flexible springs K_end / 2.5 x vtirun's multipliers as they are": br.table_6_6(semi_scaled=False)}
-    k_end = 50e6 * br.THROUGH / 2
-    offset = br.ADJACENT / np.sqrt(12)
-    d = [br.ADJACENT / 2 - offset, br.ADJACENT / 2 + offset]
+    ours = bs.table_6_6()
+    others = {"roll = sum k d (the thesis's words taken literally)": bs.table_6_6(roll="k d"),
+              "semi-flexible springs K_end / 2.5 x vtirun's multipliers as they are": bs.table_6_6(semi_scaled=False)}
+    k_end = 50e6 * bs.THROUGH / 2
+    offset = bs.ADJACENT / np.sqrt(12)
+    d = [bs.ADJACENT / 2 - offset, bs.ADJACENT / 2 + offset]
     vertical, roll = br.adjacent_stiffness([k_end, k_end], d)
     print(f"K_end = {k_end / 1e6:.2f} MN/m; adjacent track: vertical {vertical / 1e6:.1f} MN/m, roll "
           f"{roll / 1e6:.0f} MN m/rad (k d^2, d = {d[0]:.3f}, {d[1]:.3f} m; k d reading: "
           f"{br.adjacent_stiffness([k_end, k_end], d, 'k d')[1] / 1e6:.0f})")
-    thesis = {k: np.asarray(v) for k, v in br.TABLE_6_6_THESIS.items()}
+    thesis = {k: np.asarray(v) for k, v in bs.TABLE_6_6_THESIS.items()}
     head = " ".join(f"{c:>15}" for c in COLUMNS)
     print(f"{'displacement [mm]':<20} | {'vtirun':^47} | {'thesis Table 6.6':^47}")
     print(f"{'':<20} | {head} | {head}")
@@ -50,7 +51,7 @@ def main() -> int:
         else:
             mine = " ".join(f"{v * 1e3:8.3f} {p:+5.0f}%" for v, p in zip(row, percent(row, ours["fully flexible"])))
             theirs = " ".join(f"{v * 1e3:8.2f} {p:+5.0f}%" for v, p in zip(thesis[name],
-                                                                         br.TABLE_6_6_THESIS_PERCENT[name]))
+                                                                         bs.TABLE_6_6_THESIS_PERCENT[name]))
         print(f"{name:<20} | {mine} | {theirs}")
     for title, other in others.items():
         print(f"{title}, the rows it changes:")
@@ -61,7 +62,7 @@ def main() -> int:
     mm = lambda table: {k: [round(float(v) * 1e3, 4) for v in row] for k, row in table.items()}  # noqa: E731
     kd, unscaled = others.values()
     print(json.dumps({"ours": mm(ours), "ours_k_d": mm(kd), "ours_semi_unscaled": mm(unscaled), "thesis": mm(thesis),
-                      "thesis_percent": br.TABLE_6_6_THESIS_PERCENT}))
+                      "thesis_percent": bs.TABLE_6_6_THESIS_PERCENT}))
     return 0
 
 

@@ -4,6 +4,7 @@
 import numpy as np
 import pytest
 
+from vtirun import bearer_study as bs
 from vtirun.model import bearer as br
 
 SEATS = (0.625, 2.125)  # Table 6.1 / Fig. 6.7 on a 2.75 m bearer
@@ -202,11 +203,11 @@ def test_region_springs_and_the_adjacent_track_springs():
 # --- Table 6.6: the simplified bearers against the fully flexible one -----------------
 
 LOAD_COLUMNS, END = (0, 1), 2
-SIMPLIFIED = [k for k in br.TABLE_6_6_THESIS if k != "fully flexible"]
+SIMPLIFIED = [k for k in bs.TABLE_6_6_THESIS if k != "fully flexible"]
 # the thesis's own worst differences under the loads, widened by its rounding to whole per cent
-THESIS_LOW = min(br.TABLE_6_6_THESIS_PERCENT[k][c] for k in SIMPLIFIED for c in LOAD_COLUMNS) - 0.5
-THESIS_HIGH = max(br.TABLE_6_6_THESIS_PERCENT[k][c] for k in SIMPLIFIED for c in LOAD_COLUMNS) + 0.5
-RIGID_END_LOW = min(br.TABLE_6_6_THESIS_PERCENT[f"rigid {a}"][END] for a in br.ADDITIONS) - 0.5
+THESIS_LOW = min(bs.TABLE_6_6_THESIS_PERCENT[k][c] for k in SIMPLIFIED for c in LOAD_COLUMNS) - 0.5
+THESIS_HIGH = max(bs.TABLE_6_6_THESIS_PERCENT[k][c] for k in SIMPLIFIED for c in LOAD_COLUMNS) + 0.5
+RIGID_END_LOW = min(bs.TABLE_6_6_THESIS_PERCENT[f"rigid {a}"][END] for a in bs.ADDITIONS) - 0.5
 
 # where vtirun's reading of §6.2.3 does not reproduce the thesis (see the report of
 # scripts/table_6_6.py): always with the adjacent track's vertical spring, the sum of its
@@ -225,7 +226,7 @@ RIGID_END_MISMATCH = {"V": "6ft end -62 % (thesis +87 %)", "V+R": "6ft end -23 %
 
 @pytest.fixture(scope="module")
 def table():
-    return br.table_6_6()
+    return bs.table_6_6()
 
 
 def _percent(table, name):
@@ -235,7 +236,7 @@ def _percent(table, name):
 def test_table_6_6_fully_flexible_bearer_is_in_the_thesis_range(table):
     """The thesis's fully flexible bearer (0.45 / 0.42 / 0.22 mm) to within 10 %; the
     6ft end, propped by the adjacent part, moves about half as much as the seats."""
-    np.testing.assert_allclose(table["fully flexible"], br.TABLE_6_6_THESIS["fully flexible"], rtol=0.1)
+    np.testing.assert_allclose(table["fully flexible"], bs.TABLE_6_6_THESIS["fully flexible"], rtol=0.1)
     assert table["fully flexible"][END] < 0.6 * table["fully flexible"][LOAD_COLUMNS, ].min()
 
 
@@ -251,7 +252,7 @@ def test_table_6_6_simplified_bearers_agree_under_the_loads(table, name):
 
 @pytest.mark.parametrize("addition", [
     pytest.param(a, marks=pytest.mark.xfail(strict=True, reason=RIGID_END_MISMATCH[a]))
-    if a in RIGID_END_MISMATCH else a for a in br.ADDITIONS])
+    if a in RIGID_END_MISMATCH else a for a in bs.ADDITIONS])
 def test_table_6_6_rigid_bearer_end_moves_far_more(table, addition):
     """The rigid bearer cannot bend up at its 6ft end: it moves there by at least the
     thesis's smallest excess over the flexible bearer (+76 %)."""

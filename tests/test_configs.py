@@ -7,7 +7,7 @@ import pytest
 
 from vtirun.config import load
 from vtirun.build import prepare
-from vtirun.runner import postprocess
+from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"

@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from conftest import ROOT, SHARED_DATA
 from conftest import changed as _changed
-from vtirun import runner
+from vtirun.post.solution import postprocess
 from vtirun.cli import app
 from vtirun.config.schema import Scenario
 from vtirun.contact.tables import equivalent_conicity, klingel_wavelength
@@ -51,7 +51,7 @@ def _run(doc: dict, base_dir: Path = ROOT):
     sc = Scenario.model_validate(doc)
     prep = prepare(sc, None, base_dir)
     sol = coupled.solve(prep.problem)
-    return prep, sol, runner.postprocess(sc, prep, sol, "")
+    return prep, sol, postprocess(sc, prep, sol, "")
 
 
 def test_free_wheelset_oscillates_with_the_klingel_wavelength():

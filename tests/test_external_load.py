@@ -8,7 +8,7 @@ from conftest import ROOT
 from vtirun.config import load
 from vtirun.model.receptance import load_vector
 from vtirun.build import prepare
-from vtirun.runner import postprocess
+from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 
 

@@ -66,7 +66,7 @@ class RunSummary:
     #: beam bearers: per node (n_bn,) node_sleeper, node_y, max/min_deflection; per
     #: element (n_be,) element_sleeper, element_y, max/min_moment, max/min_stress
     bearers: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
-    #: 3-D contact, per wheel (n_w,): extremes over the run (see runner.contact_summary)
+    #: 3-D contact, per wheel (n_w,): extremes over the run (see post.solution.contact_summary)
     contact_summary: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
     #: distance [m] and time [s] of the lead-in over which the irregularity ramps in:
     #: the force maxima and the envelopes start after it

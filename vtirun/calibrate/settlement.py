@@ -35,6 +35,17 @@ class Fit:
     residuals: np.ndarray
 
 
+#: coefficients of the library's laws that describe the site or the vehicle, not the
+#: ballast's behaviour: never fitted unless named
+SITE_COEFFICIENTS = frozenset({"contact_area", "ballast_depth", "sleeper_spacing", "rail_bending_stiffness", "b",
+                               "exponents"})
+
+
+def fittable(info: LawInfo) -> list[str]:
+    """The numeric coefficients of a law that a fit adjusts by default."""
+    return [c for c, v in info.defaults.items() if isinstance(v, (int, float)) and c not in SITE_COEFFICIENTS]
+
+
 def fit_law(info: LawInfo, label: str, ends: Mapping[str, np.ndarray], axle_load: float, passes: float,
             observed: np.ndarray, fit: list[str], fixed: Mapping[str, float] | None = None) -> Fit:
     """Fit ``fit`` coefficients of ``info`` to ``observed`` settlements (n,) [m] of the

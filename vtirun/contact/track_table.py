@@ -401,7 +401,8 @@ def _table_row(xi, pair, y, wheel, layout, nominal_radius, step, rail_spline, tw
                                       invalid=invalid)
         if np.isnan(first.gap[:, -1]).any():
             search.search(np.array([0.0]))   # raises, with the reason
-    except ContactGeometryError:
+    except ContactGeometryError as failed:
+        err = failed
         try:  # a centred wheelset without contact is the more telling message
             search.search(np.array([0.0]))
         except ContactGeometryError as centred:

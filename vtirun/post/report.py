@@ -56,3 +56,58 @@ def page(title: str, sections: list[tuple[str, list[str]]], scenario_yaml: str =
         parts.append(f"<h2>Scenario</h2><pre>{html.escape(scenario_yaml)}</pre>")
     parts.append(_CHECK + "</body></html>")
     return "".join(parts)
+
+
+def run_page(run, uses, traffic) -> str:
+    """The report of one run (a :class:`~vtirun.result.Result`): forces with the P1/P2
+    table and plots, the sleeper ends and trackbed, and settlement when ``uses`` (LawUse
+    list) is given."""
+    from vtirun.post import plots
+    from vtirun.post import settlement_table as st
+    from vtirun.post.run_tables import run_tables
+
+    s = run.summary()
+    tables = run_tables(s, ["wheels", "impacts", "sleepers"])
+    wheels = sorted(set(run.impact_wheel.tolist())) or [0]
+    force_figs = [png_data(lambda f, w=w: plots.contact_force(run, w, f)) for w in wheels]
+    force_figs += [png_data(lambda f: plots.trajectory(run, wheels[0], f)),
+                   png_data(lambda f: plots.spectrum(run, wheels[0], f))]
+    sleeper_figs = [png_data(lambda f: plots.sleeper_displacement(s, f)), png_data(lambda f: plots.ballast(s, f)),
+                    png_data(lambda f: plots.trackbed_stiffness(s, f))]
+    sections = [("Forces", [table_html(t) for t in tables[:2]] + force_figs),
+                ("Sleepers and trackbed", sleeper_figs + [table_html(tables[2])])]
+    if uses:
+        kind = "per_100_days" if traffic else "per_1e6_passes"
+        sections.append(("Settlement", [
+            png_data(lambda f: plots.settlement(s, {u.label: st.rates(s, u, traffic)[kind] for u in uses},
+                                                kind.replace("_", " "), f)),
+            table_html(st.run_table(s, uses, traffic))]))
+    return page(f"vtirun report: {run.name}", sections, run.scenario_yaml)
+
+
+def study_page(name: str, cases, summaries: dict, uses, traffic, scenario_yaml: str) -> str:
+    """The report of a study: the cases' forces, P2 and the largest ballast force against
+    the first swept parameter, and settlement when ``uses`` is given. ``cases`` is the
+    study's table of cases (:func:`vtirun.io.study.read_all`)."""
+    import numpy as np
+
+    from vtirun.post import plots
+    from vtirun.post import settlement_table as st
+    from vtirun.post.cases import forces_table
+
+    t = cases
+    ok = [n for n, s_ in enumerate(t.status) if s_ == "ok"]
+    first = next(iter(t.params), None)
+    items = [table_html(forces_table(t.ids, t.status, t.params, summaries))]
+    if first is not None and np.all(np.isfinite([t.values[first][n] for n in ok])):
+        xs = np.array([t.values[first][n] for n in ok])
+        for metric, unit, fn, k in (("P2", "kN", lambda s_: np.nanmax(s_.p2) if s_.p2.size else np.nan, 1e-3),
+                                    ("max ballast force", "kN",
+                                     lambda s_: s_.envelopes["max_ballast_force"].max(), 1e-3)):
+            ys = np.array([fn(summaries[t.ids[n]]) * k for n in ok])
+            if np.any(np.isfinite(ys)):
+                items.append(png_data(lambda f, ys=ys, metric=metric, unit=unit: plots.study_quantity(
+                    xs, ys, f"{first} [SI]", f"{metric} [{unit}]", f"{metric} against {first}", f)))
+    if uses:
+        items.append(table_html(st.study_table(t.ids, t.status, t.params, summaries, uses, traffic)))
+    return page(f"vtirun study report: {name}", [("Cases", items)], scenario_yaml)

@@ -136,3 +136,30 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
     note = "".join(f"; {label} not evaluated: {why}" for label, why in skipped.items())
     title = f"Settlement {kind.replace('_', ' ')} {where}{note}"
     return case_table(title, ok, pos, params, cols, units, scale, by, reduce=np.nanmean, how="mean")
+
+
+def laws_and_traffic(scenario_text: str, name: str, summary: RunSummary, laws: list[str] | None,
+                     default: tuple[str, ...] | None = None) -> tuple[list[LawUse] | None, Traffic | None]:
+    """The settlement laws and traffic a table or plot of a stored run uses: the laws
+    named (``laws``), else the stored scenario's settlement block, else ``default``; the
+    traffic of the stored block (None without one). ``name`` names the file in messages;
+    InputError for an unknown law or bad coefficients."""
+    from vtirun.config import load
+    from vtirun.config.schema import Law
+    from vtirun.errors import InputError, ScenarioError
+    from vtirun.settlement.laws import UnknownLawError
+    from vtirun.settlement.rates import resolve
+    from vtirun.settlement.traffic import combine
+
+    try:
+        block = load.loads(scenario_text, name)[0].settlement
+    except ScenarioError:  # a stored scenario this version no longer accepts: no block
+        block = None
+    specs = ([Law(name=n) for n in laws] if laws else block.laws if block else
+             [Law(name=n) for n in default] if default else None)
+    try:
+        uses = resolve(specs) if specs else None
+        traffic = combine(block.traffic, axle_load(summary)) if block else None
+    except (UnknownLawError, ValueError) as exc:
+        raise InputError(f"{name}: {exc.args[0] if exc.args else exc}") from None
+    return uses, traffic

@@ -1,0 +1,5 @@
+"""``python -m vtirun.cli``: the command line."""
+
+from vtirun.cli import main
+
+main()

@@ -1,0 +1,98 @@
+"""What every command shares: the error mapping, the output formats, reading a scenario
+or a study for a command, and rendering tables."""
+
+from __future__ import annotations
+
+import functools
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+
+def mapped(func):
+    """The package's two error kinds mapped to their exit codes in one place: an
+    InputError exits 2 and a NumericalFailure exits 1, each with its message only."""
+
+    @functools.wraps(func)
+    def command(*args, **kwargs):
+        from vtirun.errors import InputError, NumericalFailure
+
+        try:
+            return func(*args, **kwargs)
+        except (InputError, NumericalFailure) as exc:
+            typer.echo(f"error: {exc}" if isinstance(exc, NumericalFailure) else str(exc), err=True)
+            raise typer.Exit(exc.exit_code) from None
+
+    return command
+
+
+class App(typer.Typer):
+    """Typer whose commands map the package's errors to exit codes (see :func:`mapped`)."""
+
+    def command(self, *args, **kwargs):
+        register = super().command(*args, **kwargs)
+        return lambda func: register(mapped(func))
+
+
+ScenarioPath = Annotated[Path, typer.Argument(help="scenario YAML file", dir_okay=False)]
+
+
+class Format(str, Enum):
+    text = "text"
+    csv = "csv"
+    markdown = "markdown"
+
+
+def fail(message: str, code: int = 2):
+    typer.echo(message, err=True)
+    raise typer.Exit(code)
+
+
+def load_scenario(path: Path):
+    """The scenario of a YAML file and its source (lines for messages); ScenarioError
+    (exit 2) when it is not valid."""
+    from vtirun.config import load
+
+    return load.load(path)
+
+
+def prepared(scenario: Path, output: Path | None = None):
+    """Scenario, its source and the prepared run; checks the output folder."""
+    from vtirun.build import prepare
+
+    sc, source = load_scenario(scenario)
+    prep = prepare(sc, source)
+    if output is not None and not output.parent.exists():
+        fail(f"{output}: folder {output.parent} does not exist")
+    return sc, source, prep
+
+
+def study_summaries(result_file: Path, command: str | None = None):
+    """A study's cases table and the summaries of its finished cases, or exit 2."""
+    from vtirun.io import study
+
+    t, summaries = study.read_all(result_file, command)  # RunFileError: exit 2 (see cli.common.mapped)
+    if not summaries:
+        fail(f"{result_file}: no finished case")
+    return t, summaries
+
+
+def render(tables, fmt: Format) -> str:
+    if fmt is Format.csv:
+        return "\n".join(t.to_csv() for t in tables)
+    if fmt is Format.markdown:
+        return "\n".join(t.to_markdown() for t in tables)
+    return "\n".join(t.to_text() for t in tables)
+
+
+def laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: str | None = None,
+                     default: tuple[str, ...] | None = None, command: str | None = None):
+    """Laws (LawUse) and traffic for settlement output of a stored run: --law, else the
+    stored scenario's block, else ``default`` (see post.settlement_table.laws_and_traffic)."""
+    from vtirun.io import hdf5
+    from vtirun.post.settlement_table import laws_and_traffic as resolve
+
+    text = hdf5.scenario_text(result_file, case, command) if command else hdf5.scenario_text(result_file, case)
+    return resolve(text, str(result_file), summary, laws, default)

@@ -1,0 +1,181 @@
+"""Commands that run scenarios: validate, simulate, summary, sweep, settle."""
+
+from __future__ import annotations
+
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from vtirun.cli.common import App, Format, ScenarioPath, fail, load_scenario, prepared, render
+
+app = App()
+
+
+class Which(str, Enum):
+    all = "all"
+    wheels = "wheels"
+    impacts = "impacts"
+    sleepers = "sleepers"
+    supports = "supports"
+    bearers = "bearers"
+    contact = "contact"
+
+
+@app.command()
+def validate(scenario: ScenarioPath):
+    """Check a scenario file (schema and model checks) without running it."""
+
+    sc, source, prep = prepared(scenario)
+    p = prep.problem
+    typer.echo(f"{scenario}: valid — {p.track.ndof} track DOFs, {p.vehicle.n_dof} vehicle DOFs, "
+               f"{p.vehicle.n_wheels} wheels, {p.n_steps} steps of {p.newmark.dt:g} s")
+
+
+@app.command()
+def simulate(
+    scenario: ScenarioPath,
+    output: Annotated[Path, typer.Option("-o", "--output", help="HDF5 result file", dir_okay=False)],
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+):
+    """Run one scenario and write its result to HDF5."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+    from vtirun.io import hdf5
+    from vtirun.runner import run
+
+    sc, source, prep = prepared(scenario, output)
+    columns = (TextColumn("simulating"), BarColumn(), TextColumn("{task.percentage:>5.1f}%"),
+               TimeElapsedColumn(), TimeRemainingColumn())
+    with Progress(*columns, disable=quiet or not sys.stderr.isatty(), transient=True) as bar:
+        task = bar.add_task("run", total=prep.problem.n_steps + 1)
+        result = run(sc, prep, scenario.read_text(), lambda done, total: bar.update(task, completed=done))
+    hdf5.write(result, output)
+    t = result.timing
+    typer.echo(f"wrote {output}: {prep.problem.n_steps} steps, {int(t['ndof'])} DOFs, "
+               f"step loop {t['loop_s']:.2f} s")
+
+
+@app.command()
+def summary(
+    run: Annotated[Path, typer.Argument(help="HDF5 result of `vtirun simulate`", dir_okay=False)],
+    table: Annotated[Which, typer.Option(help="which table")] = Which.all,
+    fmt: Annotated[Format, typer.Option("--format", help="output format")] = Format.text,
+):
+    """Print P1/P2 per wheel and the sleeper-end maxima of a run."""
+    from vtirun.io import hdf5
+    from vtirun.post.run_tables import run_tables
+
+    result = hdf5.read_run_summary(run, "summary")  # RunFileError: exit 2 with its message (see cli.common.mapped)
+    typer.echo(f"{result.name}\n" if fmt is Format.text else "", nl=False)
+    typer.echo(render(run_tables(result, None if table is Which.all else [table.value]), fmt))
+
+
+class Backend(str, Enum):
+    loky = "loky"
+    dask = "dask"
+
+
+#: cases `vtirun sweep --list` expands without --yes even above confirm_above (about a second)
+LIST_WITHOUT_YES = 1000
+
+
+@app.command()
+def sweep(
+    sweep_file: Annotated[Path, typer.Argument(help="sweep YAML file", dir_okay=False)],
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="HDF5 study file", dir_okay=False)] = None,
+    jobs: Annotated[int, typer.Option("-j", "--jobs", min=1, help="parallel worker processes")] = 1,
+    backend: Annotated[Backend, typer.Option(help="loky (this machine) or dask")] = "loky",
+    scheduler: Annotated[str | None, typer.Option(help="dask scheduler address; none starts a local cluster")] = None,
+    list_: Annotated[bool, typer.Option("--list", help="print the cases and stop")] = False,
+    yes: Annotated[bool, typer.Option("--yes", help="run even a sweep larger than its confirm_above")] = False,
+    fmt: Annotated[Format, typer.Option("--format", help="format of --list")] = Format.text,
+):
+    """Expand a sweep into cases and run them in parallel into one study file (resumable)."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
+        TimeRemainingColumn
+
+    from vtirun.errors import ScenarioError
+    from vtirun.post.table import Table
+    from vtirun.sweep.execute import cases_of, load_sweep, run_sweep
+    from vtirun.sweep.expand import count_cases
+
+    try:
+        ls = load_sweep(sweep_file)
+        # confirm_above before the sweep is expanded: a 10^7-case grid is refused at once
+        # (--list shows up to LIST_WITHOUT_YES cases without --yes)
+        n_cases = count_cases(ls.sweep, ls.source)
+        if n_cases > max(ls.sweep.confirm_above, LIST_WITHOUT_YES if list_ else 0) and not yes:
+            most = max(ls.sweep.confirm_above, LIST_WITHOUT_YES) if list_ else ls.sweep.confirm_above
+            fail(f"{sweep_file}: {n_cases:,} cases is more than {'--list shows' if list_ else 'confirm_above ='} "
+                  f"{most}{' without --yes' if list_ else ''}; add --yes to {'list' if list_ else 'run'} them")
+        cases = cases_of(ls)
+    except ScenarioError as exc:
+        fail(str(exc))
+    if list_:
+        cols = {"case": [c.id for c in cases]}
+        for label in ls.labels:
+            cols[label] = [str(c.params.get(label, "")) for c in cases]
+        import numpy as np
+
+        table = Table(f"{len(cases)} cases of {ls.sweep.name}",
+                      {k: np.array(v, dtype=object) for k, v in cols.items()}, {}, {})
+        typer.echo(render([table], fmt))
+        return
+    if output is None:
+        fail("give the study file with -o/--output (or --list to only print the cases)")
+    if len(cases) > ls.sweep.confirm_above and not yes:
+        fail(f"{sweep_file}: {len(cases)} cases is more than confirm_above = {ls.sweep.confirm_above}; "
+              "add --yes to run them")
+    if not output.parent.exists():
+        fail(f"{output}: folder {output.parent} does not exist")
+    columns = (TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeElapsedColumn(), TimeRemainingColumn())
+    with Progress(*columns, disable=not sys.stderr.isatty(), transient=True) as bar:
+        task = bar.add_task("cases", total=len(cases))
+        try:
+            report = run_sweep(ls, cases, output, jobs=jobs, backend=backend.value, scheduler=scheduler,
+                               progress=lambda done, total: bar.update(task, completed=done))
+        except KeyboardInterrupt:
+            typer.echo(f"interrupted: the finished cases are in {output}; run the same command again to resume",
+                       err=True)
+            raise typer.Exit(130) from None
+    typer.echo(f"{output}: {report.total} cases, {report.skipped} already done, {report.ran} run, "
+               f"{len(report.failed)} failed")
+    for cid, err in report.failed:
+        typer.echo(f"case {cid} failed: {err}", err=True)
+    if report.failed:
+        raise typer.Exit(1)
+
+
+@app.command()
+def settle(
+    scenario: ScenarioPath,
+    output: Annotated[Path, typer.Option("-o", "--output", help="HDF5 settlement file", dir_okay=False)],
+):
+    """Long-term settlement: VTI runs and settlement blocks until the target tonnage or time."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeElapsedColumn
+
+    from vtirun.io import hdf5
+    from vtirun.settle import settle as run_settle
+    from vtirun.solver.static import ContactFailure
+
+    sc, source = load_scenario(scenario)
+    if sc.settlement is None or sc.settlement.long_term is None:
+        fail(f"{scenario}: settlement.long_term: missing; the long-term loop needs settlement laws, "
+              "traffic and a long_term block")
+    sc, source, prep = prepared(scenario, output)
+    text = scenario.read_text()
+    columns = (TextColumn("settling"), BarColumn(), TextColumn("{task.percentage:>5.1f}% of the target"),
+               TimeElapsedColumn())
+    with Progress(*columns, disable=not sys.stderr.isatty(), transient=True) as bar:
+        task = bar.add_task("settle", total=1.0)
+        try:
+            res = run_settle(sc, prep, text, progress=lambda n, total: bar.update(task, completed=n / total))
+        except (RuntimeError, ContactFailure) as exc:
+            fail(f"{scenario}: {exc}", code=1)
+    hdf5.write_settle(res, text, output)
+    last = res.blocks[-1]
+    typer.echo(f"wrote {output}: {len(res.blocks)} blocks, {last.passes + last.d_passes:.3g} passes, "
+               f"largest settlement {last.settlement.max() * 1e3:.3g} mm ({res.law})")

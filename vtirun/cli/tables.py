@@ -1,0 +1,96 @@
+"""`vtirun study` and `vtirun table`: inspect study files; tables of runs and studies."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from vtirun.cli.common import App, Format, fail, laws_and_traffic, render, study_summaries
+
+study_app = App(no_args_is_help=True, help="Inspect study files.")
+
+
+@study_app.command("info")
+def study_info(
+    study_file: Annotated[Path, typer.Argument(help="HDF5 study file", dir_okay=False)],
+    fmt: Annotated[Format, typer.Option("--format")] = Format.text,
+):
+    """List the cases of a study with their status and parameters."""
+    import numpy as np
+
+    from vtirun.io import study
+    from vtirun.post.table import Table
+
+    t = study.read_cases(study_file, "study info")  # RunFileError: exit 2 (see cli.common.mapped)
+    cols = {"case": np.array(t.ids, dtype=object), "status": np.array(t.status, dtype=object)}
+    cols.update({k: np.array(v, dtype=object) for k, v in t.params.items()})
+    cols["run_time"] = t.run_time
+    cols["error"] = np.array(t.error, dtype=object)
+    n_ok = sum(s == "ok" for s in t.status)
+    typer.echo(render([Table(f"{study_file}: {len(t.ids)} cases, {n_ok} ok", cols, {"run_time": "s"}, {})], fmt))
+
+
+table_app = App(no_args_is_help=True, help="Tables of a run or a study.")
+
+
+@table_app.command("forces")
+def table_forces(
+    result_file: Annotated[Path, typer.Argument(help="HDF5 run or study file", dir_okay=False)],
+    by: Annotated[list[str] | None, typer.Option("--by", help="pivot a study by this parameter")] = None,
+    fmt: Annotated[Format, typer.Option("--format")] = Format.text,
+):
+    """P1, P2 and peak forces: per wheel for a run, per case (or pivoted) for a study."""
+    from vtirun.io import hdf5, study
+    from vtirun.post.cases import forces_table
+    from vtirun.post.run_tables import run_tables
+
+    command = "table forces"
+    found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
+    if found != hdf5.STUDY_FORMAT:
+        summary = hdf5.read_run_summary(result_file, command)
+        typer.echo(render(run_tables(summary, ["wheels", "impacts"]), fmt))
+        return
+    t, summaries = study.read_all(result_file, command)
+    unknown = [p for p in by or [] if p not in t.params]
+    if unknown:
+        fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(t.params)}")
+    typer.echo(render([forces_table(t.ids, t.status, t.params, summaries, by)], fmt))
+
+
+@table_app.command("settlement")
+def table_settlement(
+    result_file: Annotated[Path, typer.Argument(help="HDF5 run or study file", dir_okay=False)],
+    law: Annotated[list[str] | None, typer.Option("--law", help="law name (repeatable); default: "
+                                                  "the scenario's laws, else the VTI-driven library laws")] = None,
+    by: Annotated[list[str] | None, typer.Option("--by", help="pivot a study by this parameter")] = None,
+    sleeper: Annotated[int | None, typer.Option("--sleeper", min=0, help="a study: values at this sleeper "
+                                                "instead of statistics along the panel")] = None,
+    fmt: Annotated[Format, typer.Option("--format")] = Format.text,
+):
+    """Settlement of a fresh track per sleeper end (run) or along the panel per case (study)."""
+    from vtirun.io import hdf5
+    from vtirun.post import settlement_table as st
+
+    command = "table settlement"
+    found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
+    if found != hdf5.STUDY_FORMAT:
+        summary = hdf5.read_run_summary(result_file, command)
+        table, summaries = None, {}
+    else:
+        summary = None
+        table, summaries = study_summaries(result_file, command)
+    first = summary if summary is not None else next(iter(summaries.values()))
+    case = None if summary is not None else next(iter(summaries))
+    uses, traffic = laws_and_traffic(result_file, first, law, case, st.DEFAULT_LAWS, command)
+    if summary is not None:
+        typer.echo(render([st.run_table(summary, uses, traffic)], fmt))
+        return
+    unknown = [p for p in by or [] if p not in table.params]
+    if unknown:
+        fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(table.params)}")
+    if sleeper is not None and sleeper >= first.sleeper_x.size:
+        fail(f"{result_file}: --sleeper {sleeper}: the track has sleepers 0 to {first.sleeper_x.size - 1}")
+    typer.echo(render([st.study_table(table.ids, table.status, table.params, summaries, uses, traffic, by,
+                                       sleeper)], fmt))
