@@ -458,3 +458,29 @@ def in_unit_of(value: Any, reference: Any) -> tuple[float, str]:
         return float(q.to(_parse_units(ref_unit or "dimensionless")).magnitude), ref_unit
     except Exception:
         raise ValueError(f"{excerpt(value)} and {excerpt(reference)} are not in compatible units") from None
+
+
+def parse_inclination(value) -> float:
+    """The slope tan(angle) [-] of an inclination given as ``"1:20"``, ``"1:40"``,
+    ``"none"``/``None``/0, or a number that is already the slope (1/20 = 0.05)."""
+    if value is None:
+        return 0.0
+    if isinstance(value, str):
+        text = value.strip().lower()
+        if text in ("", "none", "0"):
+            return 0.0
+        one, sep, n = text.partition(":")
+        try:
+            if sep and float(one) == 1.0 and float(n) >= 1.0:
+                return 1.0 / float(n)
+        except ValueError:
+            pass
+        raise ValueError(f"inclination {excerpt(value)}: expected '1:N' (e.g. '1:20'), 'none' or a slope")
+    try:
+        slope = float(value)
+    except (TypeError, ValueError, OverflowError):
+        slope = math.nan
+    if not (math.isfinite(slope) and abs(slope) < 0.2):
+        # A slope of 20 is surely meant as 1:20; refuse rather than guess.
+        raise ValueError(f"inclination {excerpt(value)}: give the slope (1/20 = 0.05) or '1:20'")
+    return slope

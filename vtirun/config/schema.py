@@ -232,7 +232,7 @@ class BeamSection(Strict):
 
 
 def _pattern(value):
-    from vtirun.model.bearer import PATTERNS  # the built-in patterns live with the bearer model
+    from vtirun.model.patterns import PATTERNS
 
     if isinstance(value, str) and value not in PATTERNS:
         raise ValueError(f"unknown support pattern {value!r} (known: {', '.join(PATTERNS)}, or five multipliers)")
@@ -598,7 +598,7 @@ class CrossingDesignSpec(Strict):
 
     @model_validator(mode="after")
     def _angle(self):
-        from vtirun.profiles.polyline import parse_inclination  # light: numpy and the profile class
+        from vtirun.units import parse_inclination
 
         try:
             if isinstance(self.n, str) and ":" not in self.n:
@@ -654,7 +654,7 @@ class Contact(Strict):
 
     @model_validator(mode="after")
     def _layout(self):
-        from vtirun.profiles.polyline import parse_inclination
+        from vtirun.units import parse_inclination
 
         try:
             slope = parse_inclination(self.inclination)

@@ -25,8 +25,6 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.interpolate import CubicSpline
-from scipy.optimize import brentq
 from scipy.special import ellipe, ellipkm1, elliprd
 
 # Lower end of the bracket for the axis ratio k = b/a.  At k = 1e-8 the
@@ -49,6 +47,8 @@ def _curvature_ratio(k: float) -> float:
 
 def _solve_axis_ratio(ratio: float) -> float:
     """Axis ratio k = b/a in (0, 1] for a curvature ratio B/A >= 1."""
+    from scipy.optimize import brentq  # lazily, as the spline
+
     if ratio <= 1.0 + 1e-14:
         return 1.0
     if ratio >= _curvature_ratio(_K_MIN):
@@ -261,6 +261,8 @@ def _curvature_ratio_array(k):
 
 @lru_cache(maxsize=1)
 def _log_axis_ratio_spline():
+    from scipy.interpolate import CubicSpline  # lazily: validating a scenario needs no spline
+
     """Cubic spline of log k over t = log(B/A) in [0, log(ratio at _K_MIN)],
     from the exact relation on a grid of log k (the inverse is what the search
     needs; tabulating it directly costs no root finding)."""

@@ -11,23 +11,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from vtirun.model import beam
+from vtirun.model.patterns import PATTERNS
 from vtirun.model.track import BeamBearer
 
 #: Table 6.1: concrete bearer
 CONCRETE = {"e": 43e9, "g": 18.7e9, "density": 2500.0, "shear_factor": 0.84, "width": 0.295, "height": 0.165,
             "i": 1.104e-4}
-
-#: support patterns over the five regions of Fig. 6.8 (outside the left seat, under it,
-#: between the seats, under the right seat, outside it) as multipliers of the modulus.
-#: The thesis shows them only as a figure; these multipliers are ours:
-#: "variable 1" binds the centre (ballast migrated inwards), "variable 2" carries
-#: the bearer under its rail seats.
-PATTERNS = {"constant": (1.0, 1.0, 1.0, 1.0, 1.0),
-            "variable 1": (0.5, 1.0, 1.5, 1.0, 0.5),
-            "variable 2": (0.5, 1.5, 0.5, 1.5, 0.5)}
 
 
 @dataclass(frozen=True)
@@ -283,6 +274,8 @@ def modes(b: Bearer, n_modes: int = 4, n_elements: int = 60, springs: np.ndarray
     k = m_.stiffness.copy()
     if springs is not None:
         k[np.arange(0, k.shape[0], 2), np.arange(0, k.shape[0], 2)] += springs
+    import scipy.linalg  # lazily: only the bearer study needs its modes
+
     w2 = scipy.linalg.eigh(k, m_.mass, eigvals_only=True)
     f = np.sqrt(np.maximum(w2, 0.0)) / (2 * np.pi)
     if springs is None:

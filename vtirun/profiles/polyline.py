@@ -39,6 +39,7 @@ from scipy.interpolate import CubicSpline, PchipInterpolator
 
 from vtirun.profiles import geometry
 from vtirun.errors import InputError
+from vtirun.units import parse_inclination  # noqa: F401  (the profiles take it from here)
 
 KINDS = ("wheel", "rail")
 
@@ -71,32 +72,6 @@ def excerpt(text: str, limit: int = 40) -> str:
     from vtirun.units import excerpt as _excerpt
 
     return _excerpt(text, limit)
-
-
-def parse_inclination(value) -> float:
-    """The slope tan(angle) [-] of an inclination given as ``"1:20"``, ``"1:40"``,
-    ``"none"``/``None``/0, or a number that is already the slope (1/20 = 0.05)."""
-    if value is None:
-        return 0.0
-    if isinstance(value, str):
-        text = value.strip().lower()
-        if text in ("", "none", "0"):
-            return 0.0
-        one, sep, n = text.partition(":")
-        try:
-            if sep and float(one) == 1.0 and float(n) >= 1.0:
-                return 1.0 / float(n)
-        except ValueError:
-            pass
-        raise ValueError(f"inclination {excerpt(value)}: expected '1:N' (e.g. '1:20'), 'none' or a slope")
-    try:
-        slope = float(value)
-    except (TypeError, ValueError, OverflowError):
-        slope = math.nan
-    if not (math.isfinite(slope) and abs(slope) < 0.2):
-        # A slope of 20 is surely meant as 1:20; refuse rather than guess.
-        raise ValueError(f"inclination {excerpt(value)}: give the slope (1/20 = 0.05) or '1:20'")
-    return slope
 
 
 @dataclass(frozen=True, eq=False)
