@@ -17,11 +17,11 @@ from pathlib import Path
 
 import yaml
 
-from vtirun.config.schema import Scenario
 from vtirun.build import prepare
+from vtirun.config.schema import Scenario
+from vtirun.post.run_tables import impact_table
 from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
-from vtirun.post.run_tables import impact_table
 
 
 def main() -> int:

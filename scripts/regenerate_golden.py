@@ -14,9 +14,9 @@ from pathlib import Path
 
 import yaml
 
+from vtirun.build import prepare
 from vtirun.config import load
 from vtirun.io import hdf5
-from vtirun.build import prepare
 from vtirun.runner import run as run_case
 
 ROOT = Path(__file__).resolve().parents[1]

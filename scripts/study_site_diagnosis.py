@@ -51,8 +51,8 @@ from scipy import signal
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from vtirun.config import load as cload  # noqa: E402
 from vtirun.build import prepare  # noqa: E402
+from vtirun.config import load as cload  # noqa: E402
 from vtirun.post.solution import postprocess  # noqa: E402
 from vtirun.solver.coupled import solve  # noqa: E402
 
@@ -356,7 +356,7 @@ def geophone_chain():
     off, fac, pair = consist()
     xs = off[pair]
     out = {}
-    for j, (k, xb) in enumerate(zip(bidx(r), XB)):
+    for _j, (k, xb) in enumerate(zip(bidx(r), XB)):
         s, g = xw - xb, z[:, k, 0]
         pad = 4.0
         t = np.arange(0, (off.max() + s[-1] - s[0] + 2) / 33.0 + 2 * pad, 1 / fs)

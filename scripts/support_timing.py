@@ -15,8 +15,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from conftest import plain_line  # noqa: E402  (the test suite's plain-line scenario)
 
-from vtirun.config.schema import Scenario  # noqa: E402
 from vtirun.build import prepare  # noqa: E402
+from vtirun.config.schema import Scenario  # noqa: E402
 from vtirun.solver.coupled import solve  # noqa: E402
 
 CASES = {"none": {}, "voids": {"track.trackbed.voids": [{"sleeper": s, "gap": 2e-4} for s in (18, 20, 22)]},

@@ -18,9 +18,9 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from conftest import plain_line  # noqa: E402
 
+from vtirun.build import prepare  # noqa: E402
 from vtirun.config.schema import Scenario  # noqa: E402
 from vtirun.model.receptance import equivalent_track  # noqa: E402
-from vtirun.build import prepare  # noqa: E402
 from vtirun.runner import simulate  # noqa: E402
 
 JOINT, P0, MU = 12.0, 100e3, 750.0

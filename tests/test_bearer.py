@@ -268,9 +268,9 @@ def test_table_6_6_semi_flexible_with_both_springs_is_closest_at_the_6ft_end(tab
     assert min(gaps, key=gaps.get) == "semi-flexible V+R", gaps
 
 
+from conftest import ROOT  # noqa: E402
 from typer.testing import CliRunner  # noqa: E402
 
-from conftest import ROOT  # noqa: E402
 from vtirun.cli import app  # noqa: E402
 
 BASE = (ROOT / "configs" / "bearer_table_6_2.yaml").read_text()

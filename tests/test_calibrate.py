@@ -2,9 +2,9 @@
 
 import numpy as np
 import pytest
+from conftest import ROOT, plain_line
 from typer.testing import CliRunner
 
-from conftest import ROOT, plain_line
 from vtirun.calibrate import trackbed as tb
 from vtirun.calibrate.run import trackbed_model
 from vtirun.cli import app

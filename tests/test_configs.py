@@ -5,8 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from vtirun.config import load
 from vtirun.build import prepare
+from vtirun.config import load
 from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 

@@ -29,9 +29,9 @@ import h5py
 import numpy as np
 import pytest
 import yaml
+from conftest import plain_line
 from typer.testing import CliRunner
 
-from conftest import plain_line
 from vtirun.cli import app
 from vtirun.io import files as io_files
 from vtirun.io import hdf5

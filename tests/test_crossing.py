@@ -21,6 +21,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# the small .slcs writer of the slice-reader tests (tests/ is on sys.path under pytest)
+from test_profiles import write_slices
+
+from vtirun.io.slices import read_slices
 from vtirun.model.rails import BUILTIN, RailSection, section_field
 from vtirun.profiles import (
     ProfileError,
@@ -38,11 +42,7 @@ from vtirun.profiles.crossing import (
     polygon_section,
     sections_from_polygons,
 )
-from vtirun.io.slices import read_slices
 from vtirun.profiles.parametric_crossing import CrossingDesign, parametric_crossing
-
-# the small .slcs writer of the slice-reader tests (tests/ is on sys.path under pytest)
-from test_profiles import write_slices
 
 DATA = Path(__file__).resolve().parents[1].parent / "shared" / "data"
 SLCS = DATA / "uk_crossing" / "uk_crossing.slcs"
@@ -154,7 +154,7 @@ def test_uk_running_surfaces_go_one_two_one(uk):
 
 def test_uk_nose_topping(uk):
     nose, wing = [], []
-    for x, p in uk.slices:
+    for x, _p in uk.slices:
         segments = uk.segments_at(x)
         if len(segments) == 2:
             nose.append((x, segments[0].z_top))

@@ -3,11 +3,11 @@ the Jenkins et al. (1974) P2 formula for a dipped joint, and convergence."""
 
 import numpy as np
 import pytest
-
 from conftest import plain_line
+
+from vtirun.build import prepare
 from vtirun.config.schema import Scenario
 from vtirun.model.receptance import equivalent_track
-from vtirun.build import prepare
 from vtirun.runner import simulate
 
 JOINT = 12.0  # on a sleeper of the 0.6 m plain line

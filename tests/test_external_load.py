@@ -3,11 +3,11 @@
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-
 from conftest import ROOT
+
+from vtirun.build import prepare
 from vtirun.config import load
 from vtirun.model.receptance import load_vector
-from vtirun.build import prepare
 from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 

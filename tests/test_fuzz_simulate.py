@@ -16,9 +16,9 @@ import h5py
 import numpy as np
 import pytest
 import yaml
+from conftest import plain_line
 from typer.testing import CliRunner
 
-from conftest import plain_line
 from vtirun.cli import app
 
 hypothesis = pytest.importorskip("hypothesis")

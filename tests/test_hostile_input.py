@@ -21,14 +21,14 @@ from pathlib import Path
 
 import pytest
 import yaml
-from typer.testing import CliRunner
-
 from conftest import plain_line
 from test_fuzz import Worker
-from vtirun.cli import app
+from typer.testing import CliRunner
+
 from vtirun import limits
-from vtirun.errors import ScenarioError
+from vtirun.cli import app
 from vtirun.config.yamlsource import parse_yaml
+from vtirun.errors import ScenarioError
 from vtirun.units import Q, to_si
 
 ROOT = Path(__file__).resolve().parents[1]

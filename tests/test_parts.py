@@ -4,13 +4,13 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-
 from conftest import plain_line
+
+from vtirun.build import prepare
 from vtirun.config.schema import RailDamping, Scenario
+from vtirun.linalg import banded
 from vtirun.model import excitation
 from vtirun.post.impact import impact, lowpass
-from vtirun.build import prepare
-from vtirun.linalg import banded
 
 
 def test_banded_solve_matches_superlu():

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import pytest
 import yaml
+from conftest import ROOT
 from PIL import Image
 from typer.testing import CliRunner
 
-from conftest import ROOT
 from vtirun.cli import app
 
 runner = CliRunner()

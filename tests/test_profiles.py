@@ -21,9 +21,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from vtirun.io.profile_text import read_text
 from vtirun.io.simpack import read_simpack
 from vtirun.io.slices import read_slices
-from vtirun.io.profile_text import read_text
 from vtirun.profiles import (
     Profile,
     ProfileError,

@@ -4,14 +4,14 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from conftest import ROOT, plain_line
 from typer.testing import CliRunner
 
-from conftest import ROOT, plain_line
+from vtirun.build import prepare
 from vtirun.cli import app
 from vtirun.config.schema import Scenario
 from vtirun.model import modes
 from vtirun.model.receptance import load_vector, peaks, receptance, static_stiffness
-from vtirun.build import prepare
 from vtirun.solver.coupled import free_response
 from vtirun.solver.newmark import Newmark
 

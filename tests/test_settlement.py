@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 import yaml
+from conftest import plain_line
 from typer.testing import CliRunner
 
-from conftest import plain_line
+from vtirun.build import prepare
 from vtirun.cli import app
 from vtirun.config.schema import Law, Scenario
 from vtirun.post.settlement_table import rates
-from vtirun.build import prepare
 from vtirun.runner import simulate
 from vtirun.settle import settle
 from vtirun.settlement.rates import resolve
@@ -172,8 +172,8 @@ def test_cap_holds_for_laws_not_linear_in_passes():
 def test_settled_track_follows_its_supports():
     """Uniform settlement: the rail drops by it and the spring forces do not change;
     one settled sleeper: its spring is partly unloaded, the rail dips over it."""
-    from vtirun.settle import settled_state
     from vtirun.linalg import banded
+    from vtirun.settle import settled_state
 
     tr = prepare(Scenario.model_validate(plain_line())).problem.track
     fac = banded.factorize(tr.stiffness)

@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from conftest import plain_line
 from scipy.integrate import quad
 
-from conftest import plain_line
-from vtirun.config.schema import Scenario
 from vtirun.build import prepare
+from vtirun.config.schema import Scenario
 from vtirun.linalg import banded
 from vtirun.solver.coupled import static_state
 

@@ -8,9 +8,9 @@ import time
 import numpy as np
 import pytest
 import yaml
+from conftest import plain_line
 from typer.testing import CliRunner
 
-from conftest import plain_line
 from vtirun.cli import app
 from vtirun.errors import ScenarioError
 from vtirun.io import hdf5, study

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import plain_line
 from typer.testing import CliRunner
 
-from conftest import plain_line
+from vtirun.build import prepare
 from vtirun.cli import app
 from vtirun.config import schema
 from vtirun.model import bearer
-from vtirun.build import prepare
 from vtirun.solver import coupled, supports
 
 VOID = 20  # the sleeper under the wheel's path in the middle of the run

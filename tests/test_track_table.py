@@ -27,6 +27,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# the UK crossing fixture (skipped without ../shared) and the upright layout of
+# the crossing tests (tests/ is on sys.path under pytest)
+from test_crossing import LAYOUT as UPRIGHT
+from test_crossing import MM, uk  # noqa: F401  (uk: a fixture)
+
 from vtirun.contact import track_table
 from vtirun.contact.creep import kalker_coefficients
 from vtirun.contact.geometry import ContactGeometryError, ContactSearch
@@ -51,11 +56,6 @@ from vtirun.contact.track_table import (
 from vtirun.io.table_cache import ENV_VAR, FileTableCache
 from vtirun.profiles import TrackLayout, place_rails, rail_head, s1002
 from vtirun.profiles.parametric_crossing import CrossingDesign, parametric_crossing
-
-# the UK crossing fixture (skipped without ../shared) and the upright layout of
-# the crossing tests (tests/ is on sys.path under pytest)
-from test_crossing import LAYOUT as UPRIGHT
-from test_crossing import MM, uk  # noqa: F401  (uk: a fixture)
 
 UM = 1e-6
 

@@ -7,9 +7,9 @@ import pytest
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from vtirun.errors import Problem, ScenarioError, format_path
 from vtirun.config.errors import from_validation_error
 from vtirun.config.yamlsource import YamlSource, load_yaml, parse_yaml
+from vtirun.errors import Problem, ScenarioError, format_path
 from vtirun.units import Q
 
 SCENARIO = """\

@@ -7,9 +7,22 @@ from __future__ import annotations
 import numpy as np
 
 from vtirun.config.bearer_schema import BearerStudy
-from vtirun.errors import NumericalFailure, ScenarioError, Problem
-from vtirun.model.bearer import (PATTERNS, Bearer, NodeSpring, segment_nodes, adjacent_stiffness, mesh, modes,
-                                 pattern_modulus, region_springs, rigid_static, static, static_at, support_springs)
+from vtirun.errors import NumericalFailure, Problem, ScenarioError
+from vtirun.model.bearer import (
+    PATTERNS,
+    Bearer,
+    NodeSpring,
+    adjacent_stiffness,
+    mesh,
+    modes,
+    pattern_modulus,
+    region_springs,
+    rigid_static,
+    segment_nodes,
+    static,
+    static_at,
+    support_springs,
+)
 from vtirun.post.table import Table
 
 

@@ -7,15 +7,15 @@ from typing import Callable
 
 import numpy as np
 
+from vtirun import runner
+from vtirun.build import Prepared
 from vtirun.config.schema import Scenario
 from vtirun.errors import InputError, NumericalFailure
+from vtirun.linalg import banded
 from vtirun.model import excitation, span
 from vtirun.model.track import Z
-from vtirun.build import Prepared
 from vtirun.result import RunSummary
-from vtirun import runner
 from vtirun.settlement import loop, rates, traffic
-from vtirun.linalg import banded
 
 
 @dataclass(frozen=True)

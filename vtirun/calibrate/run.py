@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 import yaml
 
+from vtirun.build import prepare
 from vtirun.config import schema
 from vtirun.config.yamlsource import YamlSource
-from vtirun.build import prepare
 from vtirun.runner import run
 
 

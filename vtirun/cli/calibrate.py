@@ -139,10 +139,10 @@ def calibrate_rates(
     """Settlement per 100 days per sleeper end from two track-recording runs (§6.1.3)."""
     import numpy as np
 
+    from vtirun.build.track import sleeper_positions
     from vtirun.calibrate.settlement import rates_from_recordings
     from vtirun.io.measured import read_recording
     from vtirun.io.text import write_text
-    from vtirun.build.track import sleeper_positions
 
     if positive not in ("up", "down"):
         fail("--positive: give up or down")

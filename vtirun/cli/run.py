@@ -94,8 +94,14 @@ def sweep(
     fmt: Annotated[Format, typer.Option("--format", help="format of --list")] = Format.text,
 ):
     """Expand a sweep into cases and run them in parallel into one study file (resumable)."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, \
-        TimeRemainingColumn
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
 
     from vtirun.errors import ScenarioError
     from vtirun.post.table import Table

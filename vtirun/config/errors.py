@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import pydantic
+
 from vtirun.errors import Path, Problem, ScenarioError
 from vtirun.units import excerpt
 

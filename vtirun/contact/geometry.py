@@ -83,13 +83,12 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
+from scipy.optimize import minimize_scalar
 
 from vtirun.contact.hertz import HertzContact, wheel_rail_constants, wheel_rail_contact
+from vtirun.errors import InputError
 from vtirun.profiles.polyline import STRAIGHT_CURVATURE, Profile
 from vtirun.profiles.track import TrackLayout, place_wheels
-
-from scipy.optimize import minimize_scalar
-from vtirun.errors import InputError
 
 try:  # scipy >= 1.15: one vectorised bracketed minimisation for all positions
     from scipy.optimize.elementwise import find_minimum
@@ -464,7 +463,7 @@ class ContactSearch:
             return np.where(res.success, res.x, mid)
         out = np.empty(mid.size)
         for n in range(mid.size):
-            res = minimize_scalar(lambda x: float(self._gap(sd, x, y_w[n], c, s)),
+            res = minimize_scalar(lambda x: float(self._gap(sd, x, y_w[n], c, s)),  # noqa: B023 (called at once)
                                   bounds=(lo[n], hi[n]), method="bounded",
                                   options=dict(xatol=_X_TOL))
             out[n] = res.x if res.fun <= self._gap(sd, mid[n], y_w[n], c, s) else mid[n]
@@ -515,7 +514,8 @@ def _newton_minimum(derivatives, lo, x, hi, max_steps: int = 60):
     Newton on f' = 0 from x inside brackets (lo, hi) (arrays (p,)), bisecting
     where a step would leave the bracket or f'' <= 0 (a C1 spline such as PCHIP
     has jumps in f'' at its knots). ``derivatives(x, rows)`` -> (f', f'') of arrays
-    like x for the elements ``rows`` (indices into the arrays given). Returns (x, done): done is False where f' does not go from < 0 at
+    like x for the elements ``rows`` (indices into the arrays given). Returns (x, done):
+    done is False where f' does not go from < 0 at
     lo to > 0 at hi (no single bracketed minimum to converge to) or the steps
     did not converge to _X_TOL; x is then the start."""
     x0, every = x, np.arange(x.size)

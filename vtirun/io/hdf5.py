@@ -64,8 +64,8 @@ import h5py
 import numpy as np
 
 from vtirun import __version__
-from vtirun.result import UNITS, Result, RunSummary
 from vtirun.errors import InputError, NumericalFailure
+from vtirun.result import UNITS, Result, RunSummary
 
 FORMAT = "vtirun-run/1"
 STUDY_FORMAT = "vtirun-study/1"  # written by vtirun.io.study

@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 
 from vtirun.errors import Problem, ScenarioError
-from vtirun.units import excerpt
 from vtirun.io.text import InputFileError, read_input
+from vtirun.units import excerpt
 
 SIDES = ("cess", "6ft")
 

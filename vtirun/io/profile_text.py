@@ -22,8 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vtirun.profiles.checks import build_profile, length_factor
 from vtirun.io.text import InputFileError, read_input
+from vtirun.profiles.checks import build_profile, length_factor
 from vtirun.profiles.polyline import Profile, ProfileError, excerpt
 
 _SPLIT = re.compile(r"[\s,;]+")

@@ -49,8 +49,8 @@ from pathlib import Path
 
 import numpy as np
 
-from vtirun.profiles.checks import build_profile
 from vtirun.io.profile_text import read_profile_text
+from vtirun.profiles.checks import build_profile
 from vtirun.profiles.polyline import ProfileError, excerpt
 
 SECTIONS = {"header": None, "spline": None, "point": "spline"}  # section -> required parent

@@ -32,8 +32,16 @@ import h5py
 import numpy as np
 
 from vtirun import __version__
-from vtirun.io.hdf5 import STUDY_FORMAT, Layout, RunFileError, atomic_write, open_file, read_summary, study_case, \
-    write_summary
+from vtirun.io.hdf5 import (
+    STUDY_FORMAT,
+    Layout,
+    RunFileError,
+    atomic_write,
+    open_file,
+    read_summary,
+    study_case,
+    write_summary,
+)
 from vtirun.result import RunSummary
 
 FORMAT = STUDY_FORMAT

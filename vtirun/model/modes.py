@@ -9,7 +9,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from vtirun.model.track import Z, TrackModel
+from vtirun.model.track import TrackModel, Z
 
 
 @dataclass(frozen=True)

@@ -17,12 +17,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
 import scipy.linalg
+import scipy.sparse as sp
 from scipy.optimize import brentq
 
-from vtirun.model.track import TrackModel
 from vtirun.linalg.banded import bandwidth
+from vtirun.model.track import TrackModel
 
 
 def load_vector(track: TrackModel, x: float, rails=(0, 1)) -> np.ndarray:

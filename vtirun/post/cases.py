@@ -7,6 +7,7 @@ import numpy as np
 from vtirun.post.table import Table
 from vtirun.result import RunSummary
 
+
 def _loaded_max(s: RunSummary, key: str) -> float:
     """Largest value of a sleeper-end envelope over the loaded span (NaN if it is empty)."""
     v = s.envelopes[key][s.loaded_ends()]

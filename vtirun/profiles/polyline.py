@@ -37,8 +37,8 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
 
-from vtirun.profiles import geometry
 from vtirun.errors import InputError
+from vtirun.profiles import geometry
 from vtirun.units import parse_inclination  # noqa: F401  (the profiles take it from here)
 
 KINDS = ("wheel", "rail")

@@ -44,6 +44,7 @@ from types import MappingProxyType
 from typing import Any, Callable, Mapping
 
 import numpy as np
+
 from vtirun.errors import InputError
 
 __all__ = [

@@ -15,10 +15,10 @@ import numpy as np
 import pydantic
 import yaml
 
-from vtirun.errors import ScenarioError
 from vtirun.config.errors import from_validation_error
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource, load_yaml
+from vtirun.errors import ScenarioError
 from vtirun.io import study
 from vtirun.sweep import orphans
 from vtirun.sweep.expand import Case, _get, expand, parse_path

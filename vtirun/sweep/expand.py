@@ -25,13 +25,12 @@ import pydantic
 from scipy.stats import qmc
 
 from vtirun import limits as _limits
-from vtirun.errors import Problem, ScenarioError
-from vtirun.units import excerpt
 from vtirun.config.errors import line_of
 from vtirun.config.schema import Scenario
 from vtirun.config.yamlsource import YamlSource
+from vtirun.errors import Problem, ScenarioError
 from vtirun.sweep.spec import Axis, Sweep
-from vtirun.units import in_unit_of
+from vtirun.units import excerpt, in_unit_of
 
 #: most nodes and nesting levels of a derived expression (a formula, not a program)
 MAX_EXPRESSION_NODES = 200
@@ -351,7 +350,7 @@ def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> l
         for j, (d, keys) in enumerate(zip(sweep.derived, derived_keys)):
             si = sc.model_dump(mode="python")
             try:
-                value = safe_eval(d.expr, lambda p: _get(si, parse_path(p)))
+                value = safe_eval(d.expr, lambda p: _get(si, parse_path(p)))  # noqa: B023 (called at once)
                 if not isinstance(value, float) or not math.isfinite(value):
                     raise ValueError(f"the result {value!r} is not a finite real number")
             except (ValueError, KeyError, IndexError, TypeError, ArithmeticError) as exc:
