@@ -61,7 +61,9 @@ def main() -> None:
         subprocess.run([*VTIRUN, "sweep", str(sweep), "-o", str(study)], cwd=ROOT, check=True, capture_output=True)
         commands = {
             "help": ["--help"],
-            "validate": ["validate", str(ROOT / "configs" / "parametric_crossing.yaml")],
+            "validate": ["validate", str(ROOT / "configs" / "plain_line_60E1.yaml")],
+            # a 3-D scenario: validating it builds (or reads from the cache) its contact table
+            "validate_3d": ["validate", str(ROOT / "configs" / "parametric_crossing.yaml")],
             "summary": ["summary", str(run)],
             "table_forces": ["table", "forces", str(study)],
             "table_settlement": ["table", "settlement", str(run)],
