@@ -176,8 +176,7 @@ def contact_time(problem, steps: int = 20000) -> float:
     in a compiled loop over the run's own arrays."""
     import numba
 
-    from vtirun.solver import coupled
-    from vtirun.solver.contact3d import step_contact
+    from vtirun.solver.contact3d import profile, step_contact
 
     fac = banded.factorize(problem.newmark.effective(problem.track.mass, problem.track.damping,
                                                      problem.track.stiffness))
@@ -187,9 +186,7 @@ def contact_time(problem, steps: int = 20000) -> float:
         idx = np.asarray(idx)
         return np.where(idx >= 0, ip[np.maximum(idx, 0)], -1)
 
-    args, _ = coupled._contact3d_args(problem.contact3d, problem.track, problem.vehicle, pidx, 0)
-    (_, packed, xtab, par, fi, ws, rail, phi_lat, look, herm, kh, irr, theta, fv, exi, exv, out, status,
-     irr2, kh2, two, _) = args
+    c3 = profile(problem.contact3d, problem.track, problem.vehicle, pidx)
     vm = problem.vehicle
     x0 = problem.start_x + vm.wheel_x
     force = vm.axle_loads[vm.wheel_set] / 2.0
@@ -197,22 +194,17 @@ def contact_time(problem, steps: int = 20000) -> float:
     phi_v = np.ascontiguousarray(problem.track.shear_parameter)
 
     @numba.njit
-    def loop(n, dx, x0, nodes_x, args):
-        (packed, xtab, par, fi, force, theta, ws, uv, vv, u, rail, phi_lat, phi_v, look, herm, kh, irr, fv, exi,
-         exv, out, status, two, irr2, kh2) = args
+    def loop(n, dx, x0, nodes_x, c3, force, uv, vv, u, phi_v):
         x = x0.copy()
         for i in range(n):
             for w in range(x.size):
                 x[w] = x0[w] + dx * i
-            step_contact(packed, xtab, par[0], par[1], par[2], fi, par[3], par[4], 33.0, par[5], x, force, theta, ws,
-                         uv, vv, u, nodes_x, rail, phi_lat, phi_v, look, herm, kh, irr, fv, exi,
-                         exv, out, status, two, irr2, kh2)
+            step_contact(c3, x, force, uv, vv, u, nodes_x, phi_v, 33.0)
 
-    arrays = (packed, xtab, par, fi, force, theta, ws, uv, vv, u, rail, phi_lat, phi_v, look, herm, kh, irr, fv,
-              exi, exv, out, status, two, irr2, kh2)
-    loop(10, 6.6e-4, x0, problem.track.nodes_x, arrays)
+    arrays = (c3, force, uv, vv, u, phi_v)
+    loop(10, 6.6e-4, x0, problem.track.nodes_x, *arrays)
     t0 = time.perf_counter()
-    loop(steps, 6.6e-4, x0, problem.track.nodes_x, arrays)
+    loop(steps, 6.6e-4, x0, problem.track.nodes_x, *arrays)
     return (time.perf_counter() - t0) / steps
 
 

@@ -37,28 +37,16 @@ import numpy as np
 
 from vtirun.contact.creep import creep_forces_nb
 from vtirun.contact.track_table import lookup_track
-
-from vtirun.solver.contact_outputs import FIELDS, N_OUT, OUTPUT_UNITS, OUTPUTS  # noqa: F401  (re-exported)
-
-
-@numba.njit(cache=True)
-def _shape_functions(nodes_x, phi, rail, x, out):
-    """Element index under x [m] and the shear-consistent shape-function weights (4,)
-    there, for the bending plane whose shear parameters are phi (2, n_el)."""
-    e = np.searchsorted(nodes_x, x, side="right") - 1
-    e = min(max(e, 0), nodes_x.size - 2)
-    le = nodes_x[e + 1] - nodes_x[e]
-    xi = (x - nodes_x[e]) / le
-    x2 = xi * xi
-    x3 = x2 * xi
-    ph = phi[rail, e]
-    b = 0.5 * ph * (xi - x2)
-    s = 1.0 / (1.0 + ph)
-    out[0] = (1.0 - 3.0 * x2 + 2.0 * x3 + ph * (1.0 - xi)) * s
-    out[1] = le * (xi - 2.0 * x2 + x3 + b) * s
-    out[2] = (3.0 * x2 - 2.0 * x3 + ph * xi) * s
-    out[3] = le * (x3 - x2 - b) * s
-    return e
+from vtirun.model.track import PHI, THETA, Y, Z
+from vtirun.solver import structures
+from vtirun.solver.contact_outputs import (  # noqa: F401  (FIELDS, N_OUT, OUTPUT_UNITS, OUTPUTS re-exported)
+    F_ANGLE, F_ANGLE2, F_C11, F_C22, F_C23, F_C33, F_CA, F_CB, F_GAP, F_GAP2, F_K_H, F_K_H2, F_RADIUS, F_Y_RAIL,
+    F_Y_WHEEL, FIELDS, N_OUT, OUT_CONTACT_ANGLE, OUT_GAP, OUT_LATERAL_CREEP_FORCE, OUT_LATERAL_CREEPAGE,
+    OUT_LATERAL_FORCE, OUT_LONGITUDINAL_CREEPAGE, OUT_LONGITUDINAL_FORCE, OUT_NORMAL_FORCE, OUT_PEAK_PRESSURE,
+    OUT_ROLLING_RADIUS, OUT_SEMI_AXIS_A, OUT_SEMI_AXIS_B, OUT_SPIN, OUT_SPIN_MOMENT, OUT_WHEELSET_Y,
+    OUT_WHEELSET_YAW, OUT_Y_RAIL, OUT_Y_WHEEL, OUTPUT_UNITS, OUTPUTS)
+from vtirun.solver.shapes import element_at, weights
+from vtirun.solver.structures import Profile
 
 
 @numba.njit(cache=True)
@@ -80,169 +68,236 @@ def split_two_point(force, k1, k2, offset):
 
 
 @numba.njit(cache=True)
-def step_contact(packed, x_tab, y_start, y_step, r0, fi, mu, shear_modulus, speed, half_span,
-                 wheel_x, force, theta, ws_dofs, uv, vv, u, nodes_x, rail_dof, phi_lat, phi_vert,
-                 look, herm, k_hertz_eff, irr_geo, fv_extra, ex_idx, ex_val, out, status,
-                 two_point, irr2, k_hertz2):
+def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
     """Contact geometry and explicit contact loads of every wheelset for one step.
 
-    packed (n_f, 2, n_x, n_y) track contact table (:mod:`vtirun.contact.track_table`); fi (12,) the indices of FIELDS
-    in it; mu [-]; shear_modulus [Pa] (Kalker's combined G); speed [m/s];
-    wheel_x (n_w,) positions [m]; force (n_w,) last vertical contact forces [N];
-    theta (n_w,) last contact-plane leans [rad], updated; ws_dofs (n_ws, 4)
-    vehicle DOFs z, y, roll, yaw; uv, vv vehicle state; u track displacement
-    (permuted numbering); rail_dof (2, n_nodes, 4) permuted DOF numbers (-1 off);
-    phi_lat, phi_vert (2, n_el) shear parameters. Workspaces: look (n_f, 2),
-    herm (4,). Outputs: k_hertz_eff, irr_geo (n_w,); fv_extra (n_v,) vehicle loads;
-    ex_idx, ex_val (8 n_w,) track loads (-1: none); out (n_w, N_OUT); status[0] set to
-    1 + wheelset index when a wheelset finds no rail under it. With ``two_point``,
-    a wheel's second contact (wing rail and nose together) adds a Hertz spring in
-    parallel: irr2 (n_w,) [m] how much further it must move down to touch there,
-    k_hertz2 (n_w,) its vertical Hertz constant (0: no second point). The last
-    vertical force is split over the two points by that parallel law, and both
-    normal forces push sideways; the creep forces act at the first point only.
+    c3: the :class:`~vtirun.solver.structures.Profile` arrays (table, parameters, and
+    what this writes); wheel_x (n_w,) wheel positions [m]; force (n_w,) the last
+    vertical contact forces [N]; uv, vv (n_v,) the vehicle's displacement and
+    velocity; u (ndof,) the track displacement, in the numbering of c3.rail_dof;
+    nodes_x (n_nodes,) [m]; phi_vert (2, n_el) the rail elements' shear parameters in
+    vertical bending; speed [m/s]. Writes c3.theta, c3.kh, c3.irr (the table gap, an
+    irregularity), c3.irr2, c3.kh2, the explicit loads c3.fv on the vehicle and
+    c3.exi, c3.exv on the rails, and c3.out (n_w, N_OUT); c3.status[0] is 0, or
+    1 + the wheelset that found no rail under it (the others are then not done).
+
+    With c3.two_point, a wheel's second contact (wing rail and nose together) adds a
+    Hertz spring in parallel: irr2 how much further the wheel must move down to touch
+    there, kh2 its vertical Hertz constant (0: no second point). The last vertical
+    force is split over the two points by that parallel law, and both normal forces
+    push sideways; the creep forces act at the first point only.
     """
-    for i in range(fv_extra.size):
-        fv_extra[i] = 0.0
-    for i in range(ex_idx.size):
-        ex_idx[i] = -1
-        ex_val[i] = 0.0
-    n_ws = ws_dofs.shape[0]
-    for k in range(n_ws):
-        wl = 2 * k
-        x = wheel_x[wl]
-        dz, dy, dr, dpsi = ws_dofs[k, 0], ws_dofs[k, 1], ws_dofs[k, 2], ws_dofs[k, 3]
-        yw = uv[dy]
-        phi = uv[dr]
-        psi = uv[dpsi]
-        yd = vv[dy]
-        psid = vv[dpsi]
-        mz = 0.0
-        mx = 0.0
-        fy_sum = 0.0
-        fz_sum = 0.0
-        for side_i in range(2):
-            w = wl + side_i
-            s = -1.0 if side_i == 0 else 1.0
-            # the rail's own lateral displacement under the wheel moves its contact: each
-            # side is read at the wheelset's position relative to its own rail
-            e = _shape_functions(nodes_x, phi_lat, side_i, x, herm)
-            yr = 0.0
-            for q in range(2):
-                dof_y = rail_dof[side_i, e + q, 1]
-                dof_t = rail_dof[side_i, e + q, 3]
-                if dof_y >= 0:
-                    yr += herm[2 * q] * u[dof_y]
-                if dof_t >= 0:
-                    yr += herm[2 * q + 1] * u[dof_t]
-            y_rel = yw - yr
-            st = lookup_track(packed, x_tab, y_start, y_step, r0, x, y_rel, phi, look)
-            if st != 0:
-                status[0] = 1 + k
-                return
-            delta = look[fi[1], side_i]
-            th = delta - s * phi
-            c = math.cos(th)
-            sn = math.sin(th)
-            theta[w] = th
-            k_hertz_eff[w] = look[fi[5], side_i] / c ** (5.0 / 3.0)
-            # the table's gap includes the wheel moving down by y_c roll at its real contact;
-            # the vehicle's contact rows move it by s h roll: the difference stays in the gap,
-            # and the roll moment of the vertical force is corrected below
-            irr_geo[w] = look[fi[0], side_i] + s * half_span * phi
-            k_hertz2[w] = 0.0
-            if two_point:
-                g2 = look[fi[12], side_i] + s * half_span * phi
-                if g2 == g2:  # not NaN: a second point within the two-point tolerance
-                    irr2[w] = max(g2 - irr_geo[w], 0.0)
-                    k_hertz2[w] = look[fi[14], side_i] / math.cos(look[fi[13], side_i] - s * phi) ** (5.0 / 3.0)
-            r = look[fi[2], side_i]
-            f1 = force[w]
-            n2 = 0.0
-            sn2 = 0.0
-            if k_hertz2[w] > 0.0 and force[w] > 0.0:
-                f1 = split_two_point(force[w], k_hertz_eff[w], k_hertz2[w], irr2[w])
-                th2 = look[fi[13], side_i] - s * phi
-                n2 = (force[w] - f1) / math.cos(th2)
-                sn2 = math.sin(th2)
-            n_force = f1 / c if f1 > 0.0 else 0.0
-            y_c = look[fi[3], side_i] + yr - yw  # contact point from the wheelset centre [m]
-            # creepages (Eq. 5.37-5.39 in SI; one frame for both wheels, see contact.creep)
-            side_c = -s  # +1 left, -1 right as in contact.creep
-            g1 = 1.0 - r / r0 + side_c * abs(y_c) * psid / speed
-            g2 = (yd / speed - r * psi / r0) / c
-            w3 = side_c * sn / r0 + psid / speed
-            ab = look[fi[6], side_i] * look[fi[7], side_i] * n_force ** (2.0 / 3.0)
-            f11 = shear_modulus * ab * look[fi[8], side_i]
-            f22 = shear_modulus * ab * look[fi[9], side_i]
-            f23 = shear_modulus * ab ** 1.5 * look[fi[10], side_i]
-            f33 = shear_modulus * ab * ab * look[fi[11], side_i]
-            fxi, feta, mphi = creep_forces_nb(g1, g2, w3, f11, f22, f23, f33, n_force, mu)
-            # on the wheel, track frame; the creep forces act at the first point only
-            fy = -s * (n_force * sn + n2 * sn2) + feta * c
-            fz = -s * feta * sn                  # downward; the normal's vertical part is implicit
-            fy_sum += fy
-            fz_sum += fz
-            mz += -y_c * fxi + mphi * c
-            mx += y_c * fz - r * fy - (y_c - s * half_span) * force[w]
-            # reactions on the rail, lateral (y, theta) and vertical (z, phi)
-            base = 8 * w  # herm and e still hold this side's lateral shape functions
-            for q in range(2):
-                ex_idx[base + 2 * q] = rail_dof[side_i, e + q, 1]
-                ex_val[base + 2 * q] = -fy * herm[2 * q]
-                ex_idx[base + 2 * q + 1] = rail_dof[side_i, e + q, 3]
-                ex_val[base + 2 * q + 1] = -fy * herm[2 * q + 1]
-            e = _shape_functions(nodes_x, phi_vert, side_i, x, herm)
-            for q in range(2):
-                ex_idx[base + 4 + 2 * q] = rail_dof[side_i, e + q, 0]
-                ex_val[base + 4 + 2 * q] = -fz * herm[2 * q]
-                ex_idx[base + 4 + 2 * q + 1] = rail_dof[side_i, e + q, 2]
-                ex_val[base + 4 + 2 * q + 1] = -fz * herm[2 * q + 1]
-            out[w, 0] = n_force
-            out[w, 1] = th
-            out[w, 2] = look[fi[3], side_i]
-            out[w, 3] = look[fi[4], side_i]
-            out[w, 4] = r
-            out[w, 5] = fxi
-            out[w, 6] = fy
-            out[w, 7] = g1
-            out[w, 8] = g2
-            out[w, 9] = w3
-            out[w, 10] = feta
-            out[w, 12] = yw
-            out[w, 13] = psi
-            out[w, 14] = irr_geo[w]
-            out[w, 15] = look[fi[6], side_i]  # semi-axis constants: finish_outputs scales them
-            out[w, 16] = look[fi[7], side_i]
-            out[w, 17] = mphi
-        fv_extra[dy] += fy_sum
-        fv_extra[dz] += fz_sum
-        fv_extra[dr] += mx
-        fv_extra[dpsi] += mz
-    status[0] = 0
+    for i in range(c3.fv.size):
+        c3.fv[i] = 0.0
+    for i in range(c3.exi.size):
+        c3.exi[i] = -1
+        c3.exv[i] = 0.0
+    for k in range(c3.ws_dofs.shape[0]):
+        if not _wheelset(c3, k, wheel_x[2 * k], force, uv, vv, u, nodes_x, phi_vert, speed):
+            c3.status[0] = 1 + k
+            return
+    c3.status[0] = 0
+
+
+@numba.njit(cache=True)
+def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed):
+    """Both wheels of wheelset k at x [m]; their explicit loads on it into c3.fv.
+    False when a wheel finds no rail under it."""
+    dz, dy, dr, dpsi = c3.ws_dofs[k, 0], c3.ws_dofs[k, 1], c3.ws_dofs[k, 2], c3.ws_dofs[k, 3]
+    yw = uv[dy]
+    phi = uv[dr]
+    psi = uv[dpsi]
+    yd = vv[dy]
+    psid = vv[dpsi]
+    mz = 0.0
+    mx = 0.0
+    fy_sum = 0.0
+    fz_sum = 0.0
+    for side in range(2):
+        ok, fy, fz, dmz, dmx = _wheel(c3, 2 * k + side, side, x, yw, phi, psi, yd, psid, force, u, nodes_x,
+                                      phi_vert, speed)
+        if not ok:
+            return False
+        fy_sum += fy
+        fz_sum += fz
+        mz += dmz
+        mx += dmx
+    c3.fv[dy] += fy_sum
+    c3.fv[dz] += fz_sum
+    c3.fv[dr] += mx
+    c3.fv[dpsi] += mz
+    return True
+
+
+@numba.njit(cache=True)
+def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, speed):
+    """Wheel w on rail ``side`` of a wheelset with lateral displacement yw [m], roll phi
+    [rad], yaw psi [rad] and rates yd, psid: its lookup, normal contact and creep forces,
+    its reactions on the rail. Returns (found a rail, lateral force, vertical creep force
+    on the wheel [N], its yaw and roll moments about the wheelset centre [N*m])."""
+    s = -1.0 if side == 0 else 1.0
+    # the rail's own lateral displacement under the wheel moves its contact: each
+    # side is read at the wheelset's position relative to its own rail
+    e = element_at(nodes_x, x)
+    h = weights(nodes_x, c3.phi_lat, side, e, x)
+    yr = 0.0
+    for q in range(2):
+        dof_y = c3.rail_dof[side, e + q, Y]
+        dof_t = c3.rail_dof[side, e + q, THETA]
+        if dof_y >= 0:
+            yr += h[2 * q] * u[dof_y]
+        if dof_t >= 0:
+            yr += h[2 * q + 1] * u[dof_t]
+    if lookup_track(c3.packed, c3.x_tab, c3.y_start, c3.y_step, c3.r0, x, yw - yr, phi, c3.look) != 0:
+        return False, 0.0, 0.0, 0.0, 0.0
+    th, c, sn = _normal(c3, w, side, s, phi)
+    f1, n2, sn2 = _second_point(c3, w, side, s, phi, force[w])
+    r = c3.look[c3.fi[F_RADIUS], side]
+    n_force = f1 / c if f1 > 0.0 else 0.0
+    y_c = c3.look[c3.fi[F_Y_RAIL], side] + yr - yw  # contact point from the wheelset centre [m]
+    g1, g2, w3, fxi, feta, mphi = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed)
+    # on the wheel, track frame; the creep forces act at the first point only
+    fy = -s * (n_force * sn + n2 * sn2) + feta * c
+    fz = -s * feta * sn                  # downward; the normal's vertical part is implicit
+    dmz = -y_c * fxi + mphi * c
+    dmx = y_c * fz - r * fy - (y_c - s * c3.half_span) * force[w]
+    _rail_loads(c3, w, side, e, h, fy, fz, x, nodes_x, phi_vert)
+    out = c3.out
+    out[w, OUT_NORMAL_FORCE] = n_force
+    out[w, OUT_CONTACT_ANGLE] = th
+    out[w, OUT_Y_RAIL] = c3.look[c3.fi[F_Y_RAIL], side]
+    out[w, OUT_Y_WHEEL] = c3.look[c3.fi[F_Y_WHEEL], side]
+    out[w, OUT_ROLLING_RADIUS] = r
+    out[w, OUT_LONGITUDINAL_FORCE] = fxi
+    out[w, OUT_LATERAL_FORCE] = fy
+    out[w, OUT_LONGITUDINAL_CREEPAGE] = g1
+    out[w, OUT_LATERAL_CREEPAGE] = g2
+    out[w, OUT_SPIN] = w3
+    out[w, OUT_LATERAL_CREEP_FORCE] = feta
+    out[w, OUT_WHEELSET_Y] = yw
+    out[w, OUT_WHEELSET_YAW] = psi
+    out[w, OUT_GAP] = c3.irr[w]
+    out[w, OUT_SEMI_AXIS_A] = c3.look[c3.fi[F_CA], side]  # semi-axis constants: finish_outputs scales them
+    out[w, OUT_SEMI_AXIS_B] = c3.look[c3.fi[F_CB], side]
+    out[w, OUT_SPIN_MOMENT] = mphi
+    return True, fy, fz, dmz, dmx
+
+
+@numba.njit(cache=True)
+def _normal(c3, w, side, s, phi):
+    """The normal contact of wheel w from the lookup in c3.look: the contact plane's lean
+    theta [rad] in the track frame (with its cosine and sine) into c3.theta, the vertical
+    Hertz constant into c3.kh, the gap into c3.irr, and the second point's into c3.irr2,
+    c3.kh2."""
+    look, fi = c3.look, c3.fi
+    th = look[fi[F_ANGLE], side] - s * phi
+    c = math.cos(th)
+    sn = math.sin(th)
+    c3.theta[w] = th
+    c3.kh[w] = look[fi[F_K_H], side] / c ** (5.0 / 3.0)
+    # the table's gap includes the wheel moving down by y_c roll at its real contact;
+    # the vehicle's contact rows move it by s h roll: the difference stays in the gap,
+    # and the roll moment of the vertical force is corrected (_wheel)
+    c3.irr[w] = look[fi[F_GAP], side] + s * c3.half_span * phi
+    c3.kh2[w] = 0.0
+    if c3.two_point:
+        g2 = look[fi[F_GAP2], side] + s * c3.half_span * phi
+        if g2 == g2:  # not NaN: a second point within the two-point tolerance
+            c3.irr2[w] = max(g2 - c3.irr[w], 0.0)
+            c3.kh2[w] = look[fi[F_K_H2], side] / math.cos(look[fi[F_ANGLE2], side] - s * phi) ** (5.0 / 3.0)
+    return th, c, sn
+
+
+@numba.njit(cache=True)
+def _second_point(c3, w, side, s, phi, force):
+    """The last vertical force ``force`` [N] of wheel w split over its contact points:
+    the first point's vertical share [N], and the second point's normal force [N] and
+    the sine of its lean (0, 0 without a second point)."""
+    f1 = force
+    n2 = 0.0
+    sn2 = 0.0
+    if c3.kh2[w] > 0.0 and force > 0.0:
+        f1 = split_two_point(force, c3.kh[w], c3.kh2[w], c3.irr2[w])
+        th2 = c3.look[c3.fi[F_ANGLE2], side] - s * phi
+        n2 = (force - f1) / math.cos(th2)
+        sn2 = math.sin(th2)
+    return f1, n2, sn2
+
+
+@numba.njit(cache=True)
+def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed):
+    """Creepages (Eq. 5.37-5.39 in SI; one frame for both wheels, see contact.creep) and
+    the creep forces of one contact: (longitudinal, lateral creepage [-], spin [1/m],
+    F_xi, F_eta [N], M_phi [N*m]) at rolling radius r [m], contact-plane lean cosine c
+    and sine sn, normal force n_force [N], contact point y_c [m] from the wheelset centre."""
+    look, fi = c3.look, c3.fi
+    side_c = -s  # +1 left, -1 right as in contact.creep
+    g1 = 1.0 - r / c3.r0 + side_c * abs(y_c) * psid / speed
+    g2 = (yd / speed - r * psi / c3.r0) / c
+    w3 = side_c * sn / c3.r0 + psid / speed
+    ab = look[fi[F_CA], side] * look[fi[F_CB], side] * n_force ** (2.0 / 3.0)
+    f11 = c3.shear_modulus * ab * look[fi[F_C11], side]
+    f22 = c3.shear_modulus * ab * look[fi[F_C22], side]
+    f23 = c3.shear_modulus * ab ** 1.5 * look[fi[F_C23], side]
+    f33 = c3.shear_modulus * ab * ab * look[fi[F_C33], side]
+    fxi, feta, mphi = creep_forces_nb(g1, g2, w3, f11, f22, f23, f33, n_force, c3.mu)
+    return g1, g2, w3, fxi, feta, mphi
+
+
+@numba.njit(cache=True)
+def _rail_loads(c3, w, side, e, h, fy, fz, x, nodes_x, phi_vert):
+    """The reactions -fy, -fz [N] of wheel w on its rail at x [m] as nodal loads into
+    c3.exi, c3.exv (8 per wheel): lateral on the DOFs y, theta of element e with the
+    lateral shape-function weights h, vertical on z, phi with the vertical ones."""
+    base = 8 * w
+    for q in range(2):
+        c3.exi[base + 2 * q] = c3.rail_dof[side, e + q, Y]
+        c3.exv[base + 2 * q] = -fy * h[2 * q]
+        c3.exi[base + 2 * q + 1] = c3.rail_dof[side, e + q, THETA]
+        c3.exv[base + 2 * q + 1] = -fy * h[2 * q + 1]
+    e = element_at(nodes_x, x)
+    h = weights(nodes_x, phi_vert, side, e, x)
+    for q in range(2):
+        c3.exi[base + 4 + 2 * q] = c3.rail_dof[side, e + q, Z]
+        c3.exv[base + 4 + 2 * q] = -fz * h[2 * q]
+        c3.exi[base + 4 + 2 * q + 1] = c3.rail_dof[side, e + q, PHI]
+        c3.exv[base + 4 + 2 * q + 1] = -fz * h[2 * q + 1]
 
 
 @numba.njit(cache=True)
 def finish_outputs(force, theta, out, row):
     """The step's normal force N = F / cos(theta) [N], Hertz semi-axes [m] and peak
-    pressure p0 = 3N / (2 pi a b) [Pa] into out, then out into ``row`` (n_w, N_OUT)."""
+    pressure p0 = 3N / (2 pi a b) [Pa] into out (n_w, N_OUT), then out into ``row``
+    (n_w, N_OUT); force (n_w,) the vertical contact forces [N], theta (n_w,) [rad]."""
     for w in range(out.shape[0]):
         n = force[w] / math.cos(theta[w]) if force[w] > 0.0 else 0.0
         c = n ** (1.0 / 3.0)
-        a = out[w, 15] * c
-        b = out[w, 16] * c
+        a = out[w, OUT_SEMI_AXIS_A] * c
+        b = out[w, OUT_SEMI_AXIS_B] * c
         for q in range(out.shape[1]):
             row[w, q] = out[w, q]
-        row[w, 0] = n
-        row[w, 15] = a
-        row[w, 16] = b
-        row[w, 11] = 1.5 * n / (math.pi * a * b) if a * b > 0.0 else 0.0
+        row[w, OUT_NORMAL_FORCE] = n
+        row[w, OUT_SEMI_AXIS_A] = a
+        row[w, OUT_SEMI_AXIS_B] = b
+        row[w, OUT_PEAK_PRESSURE] = 1.5 * n / (math.pi * a * b) if a * b > 0.0 else 0.0
 
 
-def workspace(n_fields: int, n_wheels: int, n_vehicle: int):
-    """Arrays :func:`step_contact` writes: look (n_f, 2), herm (4,), k_hertz_eff, irr_geo,
-    theta (n_w,), fv_extra (n_v,), ex_idx, ex_val (8 n_w,), out (n_w, N_OUT), status (1,),
-    irr2, k_hertz2 (n_w,)."""
-    return (np.zeros((n_fields, 2)), np.zeros(4), np.zeros(n_wheels), np.zeros(n_wheels), np.zeros(n_wheels),
-            np.zeros(n_vehicle), -np.ones(8 * n_wheels, np.int64), np.zeros(8 * n_wheels),
-            np.zeros((n_wheels, N_OUT)), np.zeros(1, np.int64), np.zeros(n_wheels), np.zeros(n_wheels))
+def profile(c3, track, vehicle, pidx) -> Profile:
+    """The :class:`~vtirun.solver.structures.Profile` of a run: the contact ``c3``
+    (:class:`vtirun.solver.problem.Contact3D`) of the vehicle on the track, the rail
+    DOFs renumbered by pidx (DOF indices -> the kernel's numbering, -1 kept); with
+    c3 None an empty one (a vertical run)."""
+    if c3 is None:
+        return structures.empty(Profile)
+    nw, nv = vehicle.n_wheels, vehicle.n_dof
+    return structures.make(
+        Profile, on=True, two_point=bool(c3.two_point), packed=np.ascontiguousarray(c3.packed, float),
+        x_tab=np.ascontiguousarray(c3.x_tab, float), y_start=c3.y_start, y_step=c3.y_step, r0=c3.nominal_radius,
+        mu=c3.friction, shear_modulus=c3.shear_modulus,
+        half_span=abs(vehicle.contact_rows[0, vehicle.wheelset_dofs[0, 2]]),
+        fi=np.asarray(c3.fields, np.int64), ws_dofs=np.ascontiguousarray(vehicle.wheelset_dofs, np.int64),
+        rail_dof=np.ascontiguousarray(pidx(track.rail_dof)),
+        phi_lat=np.ascontiguousarray(track.lateral_shear_parameter), x=np.zeros(nw),
+        look=np.zeros((c3.packed.shape[0], 2)), theta=np.zeros(nw), kh=np.zeros(nw), irr=np.zeros(nw),
+        irr2=np.zeros(nw), kh2=np.zeros(nw), fv=np.zeros(nv), exi=-np.ones(8 * nw, np.int64),
+        exv=np.zeros(8 * nw), out=np.zeros((nw, N_OUT)), status=np.zeros(1, np.int64))

@@ -14,8 +14,12 @@ import scipy.sparse.linalg as spla
 from vtirun.model.track import PHI, Z, TrackModel
 from vtirun.model.vehicle import VehicleModel
 from vtirun.linalg import banded
-from vtirun.solver import contact3d, kernel, static, supports
+from vtirun.solver import contact3d, kernel, rows, static, structures, supports
 from vtirun.solver.newmark import Newmark
+from vtirun.solver.contact_outputs import F_ANGLE, F_GAP, F_K_H
+from vtirun.solver.rows import ENVELOPES, SUPPORT_ENVELOPES  # noqa: F401  (part of this module's interface)
+from vtirun.solver.structures import (Control, Nonlinear, Outputs, Profile, Supports, Track, Vehicle, Wheels,
+                                      make)
 from vtirun.solver.problem import Contact3D, Problem  # noqa: F401  (part of this module's interface)
 from vtirun.errors import NumericalFailure
 
@@ -60,12 +64,6 @@ class Solution:
     static_solve: Callable[[np.ndarray], np.ndarray] | None = None
 
 
-SUPPORT_ENVELOPES = ("max_compression", "min_compression", "max_force", "min_force")
-
-ENVELOPES = ("max_displacement", "max_velocity", "max_acceleration", "max_ballast_force",
-             "max_ballast_energy", "dissipated_energy", "max_ballast_power")
-
-
 class ContactLost(NumericalFailure):
     """A wheelset of a 3-D run found no rail surface under it (e.g. it left the table's range)."""
 
@@ -92,23 +90,6 @@ def lead_in_ramp(travelled: np.ndarray, length: float) -> np.ndarray:
         return np.ones_like(travelled, dtype=float)
     s = np.clip(np.asarray(travelled, float) / length, 0.0, 1.0)
     return 0.5 * (1.0 - np.cos(np.pi * s))
-
-
-def _contact3d_args(c3: "Contact3D | None", tr: TrackModel, vm: VehicleModel | None, pidx, n_steps: int):
-    """The kernel's 3-D contact arguments, and its contact output (n_t, n_w, N_OUT)."""
-    nw, nv = (0, 0) if vm is None else (vm.n_wheels, vm.n_dof)
-    if c3 is None:
-        ws = (np.zeros((1, 2, 1, 2)), np.zeros(1), np.zeros(6), np.zeros(len(contact3d.FIELDS), np.int64), np.zeros((0, 4), np.int64),
-              -np.ones((2, 1, 4), np.int64), np.zeros((2, 1)))
-        out = np.zeros((0, nw, contact3d.N_OUT))
-        return (False,) + ws + contact3d.workspace(1, nw, nv) + (False, out), out
-    ws = (np.ascontiguousarray(c3.packed), np.ascontiguousarray(c3.x_tab, float),
-          np.array([c3.y_start, c3.y_step, c3.nominal_radius, c3.friction, c3.shear_modulus,
-                    abs(vm.contact_rows[0, vm.wheelset_dofs[0, 2]])]),
-          np.asarray(c3.fields, np.int64), np.ascontiguousarray(vm.wheelset_dofs, np.int64),
-          np.ascontiguousarray(pidx(tr.rail_dof)), np.ascontiguousarray(tr.lateral_shear_parameter))
-    out = np.zeros((n_steps + 1, nw, contact3d.N_OUT))
-    return (True,) + ws + contact3d.workspace(c3.packed.shape[0], nw, nv) + (bool(c3.two_point), out), out
 
 
 def shared_pattern(m: sp.spmatrix, c: sp.spmatrix, perm: np.ndarray):
@@ -187,9 +168,7 @@ def profile_contact(p: Problem, x: np.ndarray, roll: np.ndarray) -> tuple[np.nda
     positions x (n_w,) [m], for the wheelsets' initial lateral displacement and their
     roll (n_ws,) [rad]: the formulas of :func:`vtirun.solver.contact3d.step_contact`."""
     c3, vm = p.contact3d, p.vehicle
-    from vtirun.solver.contact3d import FIELDS
-
-    gi, ai, ki = (int(c3.fields[FIELDS.index(n)]) for n in ("gap", "angle", "k_h"))
+    gi, ai, ki = (int(c3.fields[f]) for f in (F_GAP, F_ANGLE, F_K_H))
     y0 = np.zeros(vm.wheelset_dofs.shape[0]) if p.initial_lateral is None else p.initial_lateral
     h = abs(vm.contact_rows[0, vm.wheelset_dofs[0, 2]])
     gap, kh = np.zeros(vm.n_wheels), np.zeros(vm.n_wheels)
@@ -208,17 +187,13 @@ def lateral_start_load(p: Problem, s0: static.StaticState) -> np.ndarray:
     (the normal forces' lateral parts spread the rails), so that a 3-D run starts with
     the rails deflected sideways by them instead of springing apart at t = 0."""
     tr, vm = p.track, p.vehicle
-    args, _ = _contact3d_args(p.contact3d, tr, vm, lambda idx: np.asarray(idx), 0)
-    (_, packed, xtab, par, fi, ws, rail, phi_lat, look, herm, kh, irr, theta, fv, exi, exv, out, status,
-     irr2, kh2, two, _) = args
+    c3 = contact3d.profile(p.contact3d, tr, vm, np.asarray)  # in the model's DOF numbering
     x = p.start_x + vm.wheel_x
-    contact3d.step_contact(packed, xtab, par[0], par[1], par[2], fi, par[3], par[4], float(p.speed), par[5],
-                           np.ascontiguousarray(x), s0.force.copy(), theta, ws, s0.vehicle, np.zeros(vm.n_dof),
-                           s0.track, tr.nodes_x, rail, phi_lat, np.ascontiguousarray(tr.shear_parameter), look, herm,
-                           kh, irr, fv, exi, exv, out, status, two, irr2, kh2)
+    contact3d.step_contact(c3, np.ascontiguousarray(x), s0.force.copy(), s0.vehicle, np.zeros(vm.n_dof), s0.track,
+                           tr.nodes_x, np.ascontiguousarray(tr.shear_parameter), float(p.speed))
     f = np.zeros(tr.ndof)
-    keep = exi >= 0
-    np.add.at(f, exi[keep], exv[keep])
+    keep = c3.exi >= 0
+    np.add.at(f, c3.exi[keep], c3.exv[keep])
     return f
 
 
@@ -240,11 +215,59 @@ def static_state_with_springs(p: Problem, solve_k, x_ref: float, t: float, nl: s
 def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk: int = 4000) -> Solution:
     """Integrate the problem over p.n_steps steps; progress(done, total) is called between chunks."""
     t0 = time.perf_counter()
-    tr, vm, nmk = p.track, p.vehicle, p.newmark
-    dt = nmk.dt
     _check_matrices(p)
-    k_fac = banded.factorize(tr.stiffness)
-    nl = supports.nonlinear_springs(tr)
+    k_fac = banded.factorize(p.track.stiffness)
+    nl = supports.nonlinear_springs(p.track)
+    start = _start_state(p, k_fac, nl)
+    t_static = time.perf_counter() - t0
+    fac = banded.factorize(p.newmark.effective(p.track.mass, p.track.damping, p.track.stiffness))
+    args = _run_structures(p, fac, nl, start)
+    out = args["out"]
+    t_setup = time.perf_counter() - t0 - t_static
+    t1 = time.perf_counter()
+    n_steps = p.n_steps
+    for first in range(0, n_steps + 1, chunk):
+        stop = min(first + chunk, n_steps + 1)
+        kernel.run(**args, step_start=first, step_stop=stop)
+        if out.status[rows.ST_CODE] != kernel.OK:
+            raise _failure(p, out.status, out.force)
+        if progress is not None:
+            progress(stop, n_steps + 1)
+    t_loop = time.perf_counter() - t1
+    _check_converged(p, out.iterations)
+    time_ = np.arange(n_steps + 1) * p.newmark.dt
+    hist_steps = np.arange(out.end_z.shape[0]) * p.decimation
+    return Solution(
+        time=time_, wheel_x=_wheel_positions(p, time_), contact_force=out.force, wheel_z=out.wheel_z,
+        rail_z=out.rail_z, irregularity=args["wheels"].irregularity, time_hist=time_[hist_steps], end_z=out.end_z,
+        ballast_force=out.end_f, pad_force=out.pad_f, envelope=dict(zip(ENVELOPES, out.env_end)),
+        pad_force_max=out.env_pad[rows.PAD_MAX_F], static_force=start.state.force, iterations=out.iterations,
+        support_envelope=dict(zip(SUPPORT_ENVELOPES, out.env_sup)), support_events=out.events,
+        nonlinear_springs=nl, bearer_envelope=out.env_obs,
+        contact=out.contact if p.contact3d is not None else None, static_solve=k_fac.solve,
+        timing={"static_s": t_static, "setup_s": t_setup, "loop_s": t_loop,
+                "bandwidth": float(fac.bandwidth), "ndof": float(p.track.ndof)},
+    )
+
+
+@dataclass(frozen=True)
+class _Start:
+    """The start of a run: the static state, the nonlinear springs' corrections r (n_j,)
+    [N] in it, and the track's and vehicle's velocities (ndof,), (n_v,) and
+    accelerations, in the model's DOF numbering."""
+
+    state: static.StaticState
+    r: np.ndarray
+    v_track: np.ndarray
+    v_vehicle: np.ndarray
+    a_track: np.ndarray
+    a_vehicle: np.ndarray
+
+
+def _start_state(p: Problem, k_fac, nl: supports.NonlinearSprings) -> _Start:
+    """The static start with the velocity of the travelling deflection bowl; k_fac the
+    factor of the static stiffness."""
+    tr, vm, dt = p.track, p.vehicle, p.newmark.dt
     s0, r0 = static_state_with_springs(p, k_fac.solve, p.start_x, 0.0, nl)
     if p.contact3d is not None:
         s0 = static.StaticState(s0.track + k_fac.solve(lateral_start_load(p, s0)), s0.vehicle, s0.force)
@@ -267,106 +290,110 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     else:
         a_t = spla.splu(sp.csc_matrix(tr.mass)).solve(-(tr.damping @ v_t))
     a_v = np.linalg.solve(vm.mass, -(vm.damping @ v_v))
-    t_static = time.perf_counter() - t0
+    return _Start(s0, r0, v_t, v_v, a_t, a_v)
 
-    keff = nmk.effective(tr.mass, tr.damping, tr.stiffness)
-    fac = banded.factorize(keff)
-    perm, ip = fac.perm, fac.iperm
-    m_data, c_data, mc_ind, mc_ptr = shared_pattern(tr.mass, tr.damping, perm)
+
+def _wheel_positions(p: Problem, time_: np.ndarray) -> np.ndarray:
+    """(n_t, n_w) [m] each wheel's position at the times time_ (n_t,) [s]."""
+    return p.start_x + p.vehicle.wheel_x[None, :] + p.speed * time_[:, None]
+
+
+def _renumber(fac):
+    """DOF indices (any shape) -> the factor's permuted numbering, -1 kept."""
+    ip = fac.iperm
 
     def pidx(idx):
         idx = np.asarray(idx)
         return np.where(idx >= 0, ip[np.maximum(idx, 0)], -1)
+    return pidx
 
-    kv_eff = nmk.effective(vm.mass, vm.damping, vm.stiffness)
-    n_steps = p.n_steps
-    nw = vm.n_wheels
-    time_ = np.arange(n_steps + 1) * dt
-    wheel_x = p.start_x + vm.wheel_x[None, :] + p.speed * time_[:, None]
+
+def _track_structure(tr: TrackModel, fac, u: np.ndarray, v: np.ndarray, a: np.ndarray) -> Track:
+    """The kernel's :class:`~vtirun.solver.structures.Track` for the factor ``fac`` of
+    the effective stiffness and the state (u, v, a) in its permuted numbering."""
+    pidx = _renumber(fac)
+    m_data, c_data, mc_ind, mc_ptr = shared_pattern(tr.mass, tr.damping, fac.perm)
+    return make(Track, m_data=m_data, c_data=c_data, mc_ind=mc_ind, mc_ptr=mc_ptr, ut=fac.ut, urow=fac.urow,
+                inv_diag=fac.inv_diag, bw=fac.bandwidth, nodes_x=tr.nodes_x,
+                rail_dof_z=np.ascontiguousarray(pidx(tr.rail_dof[:, :, Z])),
+                rail_dof_phi=np.ascontiguousarray(pidx(tr.rail_dof[:, :, PHI])),
+                shear_phi=np.ascontiguousarray(tr.shear_parameter), u=u, v=v, a=a)
+
+
+def _run_structures(p: Problem, fac, nl: supports.NonlinearSprings, start: _Start) -> dict:
+    """The arguments of :func:`vtirun.solver.kernel.run` but the steps, by name: the
+    structures of :mod:`vtirun.solver.structures` for problem p from its start, with
+    ``fac`` the factor of the effective stiffness."""
+    tr, vm, nmk, s0 = p.track, p.vehicle, p.newmark, start.state
+    perm, pidx = fac.perm, _renumber(fac)
+    time_ = np.arange(p.n_steps + 1) * nmk.dt
+    wheel_x = _wheel_positions(p, time_)
     eta = p.irregularity(np.broadcast_to(vm.wheel_rail, wheel_x.shape).ravel(), wheel_x.ravel()).reshape(wheel_x.shape)
     eta = np.ascontiguousarray(eta * lead_in_ramp(p.speed * time_, p.lead_in)[:, None])
-
     given = (np.ascontiguousarray(p.applied(time_), dtype=float) if p.applied is not None
-             else np.zeros((0, nw)))
+             else np.zeros((0, vm.n_wheels)))
+    wheels = make(Wheels, x0=np.ascontiguousarray(p.start_x + vm.wheel_x), speed=p.speed, rail=vm.wheel_rail,
+                  irregularity=eta, k_hertz=np.asarray(p.k_hertz, float), given_force=given,
+                  force=s0.force.copy())
+    vehicle = make(Vehicle, kv_inv=np.linalg.inv(nmk.effective(vm.mass, vm.damping, vm.stiffness)), mv=vm.mass,
+                   cv=vm.damping, fv=vm.load, bc=np.ascontiguousarray(vm.contact_rows), uv=s0.vehicle.copy(),
+                   vv=start.v_vehicle.copy(), av=start.a_vehicle.copy())
+    ctl = make(Control, dt=nmk.dt, nm=nmk.constants, tol_force=p.tolerance * np.max(s0.force),
+               max_iter=p.max_iterations, decimation=p.decimation, env_start=p.lead_in_steps,
+               force_limit=np.inf if p.applied is not None else DIVERGED * float(np.max(s0.force)))
     sup = tr.supports
     sup_nl = -np.ones(sup.k.size, np.int64)
     sup_nl[nl.sup] = np.arange(nl.size)
+    pad_idx, pad_coef = tr.pad_map()
+    obs_idx, obs_coef = tr.bearer_observations()
+    supports_ = make(Supports, idx=pidx(sup.idx), coef=sup.coef, k=sup.k, c=sup.c, end=sup.end, weight=sup.weight,
+                     nl=sup_nl, pad_idx=pidx(pad_idx), pad_coef=pad_coef, pad_k=tr.pad_k.ravel().copy(),
+                     pad_c=tr.pad_c.ravel().copy(), obs_idx=pidx(obs_idx), obs_coef=obs_coef)
     nl_cols, nl_span, nl_g = supports.compliance(nl, fac.solve, perm)
     # the corrections of the start state include the damper force of its velocity
-    nl_r = nl.correction(nl.rows @ s0.track, nl.rows @ v_t) if nl.size else r0.copy()
-    nl_events = np.zeros((nl.size, 3), np.int64)
-    nl_events[:, 2] = -1
-    obs_idx, obs_coef = tr.bearer_observations()
-    c3_args, out_contact = _contact3d_args(p.contact3d, tr, vm, pidx, n_steps)
-    status = np.zeros(3, np.int64)  # the kernel stops with (code, wheel, step) in it
-    pad_idx, pad_coef = tr.pad_map()
-    n_e, n_p = 2 * tr.sleeper_x.size, pad_idx.shape[0]
-    n_hist = n_steps // p.decimation + 1
-    out_force = np.zeros((n_steps + 1, nw))
-    out_wz, out_rz = np.zeros_like(out_force), np.zeros_like(out_force)
-    out_end_z, out_end_f = np.zeros((n_hist, n_e)), np.zeros((n_hist, n_e))
-    out_pad_f = np.zeros((n_hist, n_p))
-    env_end = np.zeros((7, n_e))
-    env_end[[0, 3, 4, 6]] = -np.inf
-    env_pad = np.full((1, n_p), -np.inf)
-    env_sup = np.array([[-np.inf], [np.inf], [-np.inf], [np.inf]]) * np.ones(sup.k.size)
-    env_obs = np.array([[-np.inf], [np.inf]]) * np.ones(obs_idx.shape[0])
-    out_iter = np.zeros(n_steps + 1, np.int64)
-    cols, span, elem, ez_prev = kernel.workspace(nw, tr.ndof, n_e)
+    nl_r = nl.correction(nl.rows @ s0.track, nl.rows @ start.v_track) if nl.size else start.r.copy()
+    nonlinear = make(Nonlinear, sup=nl.sup.astype(np.int64), cols=nl_cols, span=nl_span, g=nl_g, kl=nl.kl,
+                     cl=nl.cl, g_eff=nl.g_eff, p0=nl.p0, r=nl_r, active=nl_r != 0.0)
+    n_e = 2 * tr.sleeper_x.size
+    out = _outputs(p, n_e, pad_idx.shape[0], sup.k.size, obs_idx.shape[0], nl.size)
+    track = _track_structure(tr, fac, s0.track[perm].copy(), start.v_track[perm].copy(),
+                             start.a_track[perm].copy())
+    return dict(track=track, vehicle=vehicle, wheels=wheels, ctl=ctl, sup=supports_, nl=nonlinear,
+                c3=contact3d.profile(p.contact3d, tr, vm, pidx), out=out,
+                ws=structures.workspace(vm.n_wheels, tr.ndof, n_e, vm.n_dof, nl.size))
 
-    u, v, a = s0.track[perm].copy(), v_t[perm].copy(), a_t[perm].copy()
-    uv, vv, av = s0.vehicle.copy(), v_v.copy(), a_v.copy()
-    force = s0.force.copy()
-    args_static = (
-        m_data, c_data, mc_ind, mc_ptr,
-        fac.ut, fac.urow, fac.inv_diag, fac.bandwidth, dt, nmk.constants, u, v, a,
-        np.linalg.inv(kv_eff), vm.mass, vm.damping, vm.load, np.ascontiguousarray(vm.contact_rows),
-        uv, vv, av,
-        np.ascontiguousarray(p.start_x + vm.wheel_x), float(p.speed), vm.wheel_rail, tr.nodes_x,
-        np.ascontiguousarray(pidx(tr.rail_dof[:, :, Z])), np.ascontiguousarray(pidx(tr.rail_dof[:, :, PHI])),
-        np.ascontiguousarray(tr.shear_parameter), eta, np.asarray(p.k_hertz, float), given, force,
-        float(p.tolerance * np.max(s0.force)), int(p.max_iterations),
-        pidx(sup.idx), sup.coef, sup.k, sup.c, sup.end, sup.weight, sup_nl,
-        nl.sup.astype(np.int64), nl_cols, nl_span, nl_g, nl.kl, nl.cl, nl.g_eff, nl.p0, nl_r,
-        nl_r != 0.0, nl_events,
-        pidx(pad_idx), pad_coef, tr.pad_k.ravel().copy(), tr.pad_c.ravel().copy(),
-        pidx(obs_idx), obs_coef,
-        *c3_args,
-        int(p.decimation), p.lead_in_steps,
-        np.inf if p.applied is not None else DIVERGED * float(np.max(s0.force)), status,
-        out_force, out_wz, out_rz, out_end_z, out_end_f, out_pad_f, env_end, env_pad, env_sup, env_obs, out_iter,
-        cols, span, elem, ez_prev,
-    )
-    t_setup = time.perf_counter() - t0 - t_static
-    t1 = time.perf_counter()
-    for start in range(0, n_steps + 1, chunk):
-        stop = min(start + chunk, n_steps + 1)
-        kernel.run(*args_static, start, stop)
-        if status[0] != kernel.OK:
-            raise _failure(p, status, out_force)
-        if progress is not None:
-            progress(stop, n_steps + 1)
-    t_loop = time.perf_counter() - t1
-    stuck = 0 if p.applied is not None else int(np.count_nonzero(out_iter >= p.max_iterations))
+
+def _outputs(p: Problem, n_e: int, n_p: int, n_sup: int, n_o: int, n_j: int) -> Outputs:
+    """The run's :class:`~vtirun.solver.structures.Outputs`, histories zero and envelopes
+    at their start values (:mod:`vtirun.solver.rows`)."""
+    n_t, nw = p.n_steps + 1, p.vehicle.n_wheels
+    n_hist = p.n_steps // p.decimation + 1
+
+    def start(values, n, dtype=float):  # (len(values), n): each row at its start value
+        return np.tile(np.array(values, dtype)[:, None], (1, n))
+
+    return make(Outputs, force=np.zeros((n_t, nw)), wheel_z=np.zeros((n_t, nw)), rail_z=np.zeros((n_t, nw)),
+                end_z=np.zeros((n_hist, n_e)), end_f=np.zeros((n_hist, n_e)), pad_f=np.zeros((n_hist, n_p)),
+                env_end=start(rows.ENVELOPE_START, n_e), env_pad=start(rows.PAD_START, n_p),
+                env_sup=start(rows.SUPPORT_START, n_sup), env_obs=start(rows.OBSERVED_START, n_o),
+                events=np.ascontiguousarray(start(rows.EVENTS_START, n_j, np.int64).T),
+                iterations=np.zeros(n_t, np.int64),
+                contact=np.zeros((n_t if p.contact3d is not None else 0, nw, contact3d.N_OUT)),
+                status=np.zeros(len(rows.STATUS), np.int64))
+
+
+def _check_converged(p: Problem, iterations: np.ndarray) -> None:
+    """NumericalFailure when the contact Newton stopped at max_iterations in more than
+    UNCONVERGED of the steps; a warning when it did in some."""
+    n_steps = p.n_steps
+    stuck = 0 if p.applied is not None else int(np.count_nonzero(iterations >= p.max_iterations))
     if stuck > UNCONVERGED * n_steps:
         raise NumericalFailure(f"the contact forces did not converge to the tolerance in {stuck} of {n_steps} steps "
                                f"(max_iterations = {p.max_iterations}, tolerance = {p.tolerance:g}): the result would "
                                "not be the solution; raise solver.max_iterations or check the contact parameters")
     if stuck:
         warnings.warn(f"the contact forces did not converge to the tolerance in {stuck} of {n_steps} steps "
-                      f"(max_iterations = {p.max_iterations})", RuntimeWarning, stacklevel=2)
-    hist_steps = np.arange(n_hist) * p.decimation
-    return Solution(
-        time=time_, wheel_x=wheel_x, contact_force=out_force, wheel_z=out_wz, rail_z=out_rz,
-        irregularity=eta, time_hist=time_[hist_steps], end_z=out_end_z, ballast_force=out_end_f,
-        pad_force=out_pad_f, envelope=dict(zip(ENVELOPES, env_end)), pad_force_max=env_pad[0],
-        static_force=s0.force, iterations=out_iter,
-        support_envelope=dict(zip(SUPPORT_ENVELOPES, env_sup)), support_events=nl_events,
-        nonlinear_springs=nl, bearer_envelope=env_obs,
-        contact=out_contact if p.contact3d is not None else None, static_solve=k_fac.solve,
-        timing={"static_s": t_static, "setup_s": t_setup, "loop_s": t_loop,
-                "bandwidth": float(fac.bandwidth), "ndof": float(tr.ndof)},
-    )
+                      f"(max_iterations = {p.max_iterations})", RuntimeWarning, stacklevel=3)
 
 
 def _start_irregularity(p: Problem) -> np.ndarray:
@@ -430,33 +457,19 @@ def free_response(track: TrackModel, newmark: Newmark, u0: np.ndarray, v0: np.nd
     """
     fac = banded.factorize(newmark.effective(track.mass, track.damping, track.stiffness))
     perm = fac.perm
-    m_data, c_data, mc_ind, mc_ptr = shared_pattern(track.mass, track.damping, perm)
-    u, v = u0[perm].copy(), v0[perm].copy()
     a = spla.splu(sp.csc_matrix(track.mass)).solve(-(track.damping @ v0) - track.stiffness @ u0)[perm]
-    none_f, none_i = np.zeros(0), np.zeros(0, np.int64)
-    e0 = np.zeros((0, 2))
-    rail_z = np.full((2, track.nodes_x.size), -1, np.int64)
+    tr = _track_structure(track, fac, u0[perm].copy(), v0[perm].copy(), a)
+    # no wheels, supports observed, nonlinear springs or 3-D contact: those structures are empty
+    empty = structures.empty
+    ctl = make(Control, dt=newmark.dt, nm=newmark.constants, tol_force=1.0, max_iter=1, decimation=n_steps + 1,
+               env_start=0, force_limit=np.inf)
+    out = empty(Outputs, iterations=np.zeros(n_steps + 1, np.int64), status=np.zeros(len(rows.STATUS), np.int64))
+    args = dict(track=tr, vehicle=empty(Vehicle), wheels=empty(Wheels), ctl=ctl, sup=empty(Supports),
+                nl=empty(Nonlinear), c3=empty(Profile), out=out, ws=structures.workspace(0, track.ndof, 0, 0, 0))
     n_rec = n_steps // every + 1
     us, vs = np.empty((n_rec, track.ndof)), np.empty((n_rec, track.ndof))
-    cols, span, elem, ez_prev = kernel.workspace(0, track.ndof, 0)
-    args = (m_data, c_data, mc_ind, mc_ptr, fac.ut, fac.urow, fac.inv_diag, fac.bandwidth, newmark.dt, newmark.constants,
-            u, v, a, np.zeros((0, 0)), np.zeros((0, 0)), np.zeros((0, 0)), none_f, np.zeros((0, 0)),
-            none_f.copy(), none_f.copy(), none_f.copy(), none_f.copy(), 0.0, none_i, track.nodes_x, rail_z, rail_z,
-            np.ascontiguousarray(track.shear_parameter), np.zeros((n_steps + 1, 0)), none_f.copy(), np.zeros((0, 0)),
-            none_f.copy(), 1.0, 1,
-            e0.astype(np.int64), e0, none_f.copy(), none_f.copy(), none_i, none_f.copy(), none_i,
-            none_i, np.zeros((0, track.ndof)), e0.astype(np.int64), np.zeros((0, 0)), none_f.copy(), none_f.copy(),
-            none_f.copy(), none_f.copy(), none_f.copy(), np.zeros(0, np.bool_), np.zeros((0, 3), np.int64),
-            np.zeros((0, 3), np.int64), np.zeros((0, 3)), none_f.copy(), none_f.copy(),
-            np.zeros((0, 1), np.int64), np.zeros((0, 1)),
-            *_contact3d_args(None, track, None, None, 0)[0],
-            n_steps + 1, 0, np.inf, np.zeros(3, np.int64),
-            np.zeros((n_steps + 1, 0)), np.zeros((n_steps + 1, 0)), np.zeros((n_steps + 1, 0)),
-            np.zeros((1, 0)), np.zeros((1, 0)), np.zeros((1, 0)), np.zeros((7, 0)), np.zeros((1, 0)),
-            np.zeros((4, 0)), np.zeros((2, 0)),
-            np.zeros(n_steps + 1, np.int64), cols, span, elem, ez_prev)
     us[0], vs[0] = u0, v0
     for r in range(1, n_rec):
-        kernel.run(*args, (r - 1) * every + 1, r * every + 1)
-        us[r, perm], vs[r, perm] = u, v
+        kernel.run(**args, step_start=(r - 1) * every + 1, step_stop=r * every + 1)
+        us[r, perm], vs[r, perm] = tr.u, tr.v
     return us, vs

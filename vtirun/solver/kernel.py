@@ -16,7 +16,23 @@ way with its dense inverse. The contact conditions then reduce to n_w Hertz
 equations, solved by Newton to the tolerance: the coupled state is exact without
 re-solving the track per iteration (what the thesis's staggered scheme does).
 
-All arrays are in the permuted (banded) DOF numbering; -1 marks a constrained DOF.
+:func:`run` is the loop; each step is the five stages of the thesis's Fig. 5.11,
+one compiled function each, in this file in that order:
+
+1. :func:`predict` -- the known part of the step: the 3-D contact's explicit loads
+   from the last state, the Newmark history, the states p and pv without the
+   unknown forces;
+2. :func:`locate_wheels` -- the element and shape functions under each wheel, and
+   the compliance columns when a wheel enters a new element;
+3. :func:`contact_newton` -- the contact forces (Hertz) and the nonlinear trackbed
+   springs' corrections, by Newton on the reduced system;
+4. :func:`advance` -- the new track and vehicle states;
+5. :func:`observe` -- histories, envelopes and events.
+
+A stage that finds the run failed writes out.status = (code, wheel, step), see
+:mod:`vtirun.solver.rows`, and the loop returns. What the loop reads and writes is
+in the named structures of :mod:`vtirun.solver.structures`; all DOF numbers are in
+the permuted (banded) numbering, -1 marking a constrained DOF.
 """
 
 from __future__ import annotations
@@ -26,11 +42,112 @@ import numpy as np
 
 from vtirun.linalg.banded import band_solve
 from vtirun.solver.contact3d import finish_outputs, step_contact
+from vtirun.solver.rows import (  # noqa: F401  (OK, CONTACT_LOST, NON_FINITE: part of this module's interface)
+    CONTACT_LOST, END_DISSIPATED, END_MAX_ENERGY, END_MAX_F, END_MAX_POWER, END_MAX_Z, END_MAX_ZD, END_MAX_ZDD,
+    EV_CLOSURES, EV_FIRST_CLOSURE, EV_LIFT_OFFS, NON_FINITE, OBS_MAX, OBS_MIN, OK, PAD_MAX_F, ST_CODE, ST_STEP,
+    ST_WHEEL, SUP_MAX_F, SUP_MAX_Z, SUP_MIN_F, SUP_MIN_Z)
+from vtirun.solver.shapes import element_at, weights
 
 
-#: status[0] after a run: no failure, a wheelset found no rail surface (status[1] is the
-#: wheelset), or a non-finite state (status[1] the wheel whose force it reached, or -1)
-OK, CONTACT_LOST, NON_FINITE = 0, 1, 2
+@numba.njit(cache=True)
+def run(track, vehicle, wheels, ctl, sup, nl, c3, out, ws, step_start, step_stop):
+    """Steps step_start .. step_stop - 1 of a run, in place.
+
+    track :class:`~vtirun.solver.structures.Track`, vehicle ``Vehicle``, wheels
+    ``Wheels``, ctl ``Control``, sup ``Supports``, nl ``Nonlinear``, c3 ``Profile``,
+    out ``Outputs``, ws ``Workspace``. The states, the contact forces, the nonlinear
+    springs' corrections and the outputs are updated; on a failure out.status holds
+    (code, wheel, step) and the loop returns.
+    """
+    _begin(vehicle, nl, ws)
+    for step in range(step_start, step_stop):
+        if not predict(step, track, vehicle, wheels, ctl, c3, out, ws):
+            return
+        locate_wheels(step, track, wheels, ctl, ws)
+        na = contact_newton(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws)
+        if na < 0:
+            return
+        if not advance(step, track, vehicle, wheels, ctl, nl, out, ws, na):
+            return
+        observe(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws, na)
+
+
+@numba.njit(cache=True)
+def _begin(vehicle, nl, ws):
+    """What each call derives afresh: the vehicle's response qv (n_v, n_w) to unit
+    contact forces and its compliance hv (n_w, n_w) at the wheels; no element under
+    any wheel yet (their DOFs and columns are rebuilt on entry); and whether each
+    nonlinear spring touched, read from its correction (nonzero: out of its usual state)."""
+    qv = vehicle.kv_inv @ vehicle.bc.T
+    hv = vehicle.bc @ qv
+    ws.qv[:, :] = qv
+    ws.hv[:, :] = hv
+    for w in range(ws.elem.size):
+        ws.elem[w] = -1
+    for j in range(nl.sup.size):
+        ws.contact_j[j] = nl.kl[j] > 0.0 if nl.r[j] == 0.0 else nl.kl[j] == 0.0
+
+
+@numba.njit(cache=True)
+def _fail(status, code, who, step):
+    """out.status = (code, wheel or wheelset or -1, step)."""
+    status[ST_CODE] = code
+    status[ST_WHEEL] = who
+    status[ST_STEP] = step
+
+
+@numba.njit(cache=True)
+def _row(idx, coef, i, x):
+    """Observed combination sum_k coef[i, k] x[idx[i, k]] of state x; -1 indices skipped."""
+    s = 0.0
+    for k in range(idx.shape[1]):
+        d = idx[i, k]
+        if d >= 0:
+            s += coef[i, k] * x[d]
+    return s
+
+
+# --- 1. predict ----------------------------------------------------------------------
+
+@numba.njit(cache=True)
+def predict(step, track, vehicle, wheels, ctl, c3, out, ws):
+    """Stage 1, the known part of the step. In a 3-D run first the contact geometry and
+    its explicit loads from the last state (the staggered part of the scheme, see
+    :mod:`vtirun.solver.contact3d`); then the Newmark history terms, and the track
+    state ws.p and vehicle state ws.pv they give without the unknown contact forces.
+    Step 0 starts from the given state. False (out.status) when a wheelset finds no rail."""
+    if c3.on:
+        t = step * ctl.dt
+        for w in range(wheels.x0.size):
+            c3.x[w] = wheels.x0[w] + wheels.speed * t
+        step_contact(c3, c3.x, wheels.force, vehicle.uv, vehicle.vv, track.u, track.nodes_x, track.shear_phi,
+                     wheels.speed)
+        if c3.status[0] != 0:
+            _fail(out.status, CONTACT_LOST, c3.status[0] - 1, step)
+            return False
+    if step > 0:
+        _track_history(track, ctl.nm, c3, ws)
+        _vehicle_history(vehicle, ctl.nm, c3, ws)
+    else:
+        ws.p[:] = track.u
+        ws.pv[:] = vehicle.uv
+    return True
+
+
+@numba.njit(cache=True)
+def _track_history(track, nm, c3, ws):
+    """ws.p = Kbar^-1 (M w1 + C w2 + the explicit contact loads on the rails)."""
+    a0, a1, a2, a3, a4, a5 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
+    u, v, a = track.u, track.v, track.a
+    for i in range(u.size):
+        ws.w1[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+        ws.w2[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+    _history_force(track.m_data, track.c_data, track.mc_ind, track.mc_ptr, ws.w1, ws.w2, ws.rhs)
+    if c3.on:
+        for i in range(c3.exi.size):
+            if c3.exi[i] >= 0:
+                ws.rhs[c3.exi[i]] += c3.exv[i]
+    band_solve(track.ut, track.urow, track.inv_diag, track.bw, ws.rhs, ws.p)
 
 
 @numba.njit(cache=True)
@@ -45,14 +162,301 @@ def _history_force(m_data, c_data, indices, indptr, w1, w2, out):
 
 
 @numba.njit(cache=True)
-def _row(idx, coef, i, x):
-    """Observed combination sum_k coef[i, k] x[idx[i, k]] of state x; -1 indices skipped."""
-    s = 0.0
-    for k in range(idx.shape[1]):
-        d = idx[i, k]
-        if d >= 0:
-            s += coef[i, k] * x[d]
-    return s
+def _vehicle_history(vehicle, nm, c3, ws):
+    """ws.pv = Kv_eff^-1 (fv + the explicit contact loads + Mv (history) + Cv (history))."""
+    a0, a1, a2, a3, a4, a5 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
+    uv, vv, av, mv, cv = vehicle.uv, vehicle.vv, vehicle.av, vehicle.mv, vehicle.cv
+    nv = uv.size
+    for i in range(nv):
+        s = vehicle.fv[i] + (c3.fv[i] if c3.on else 0.0)
+        for j in range(nv):
+            s += mv[i, j] * (a0 * uv[j] + a2 * vv[j] + a3 * av[j])
+            s += cv[i, j] * (a1 * uv[j] + a4 * vv[j] + a5 * av[j])
+        ws.rv[i] = s
+    for i in range(nv):
+        s = 0.0
+        for j in range(nv):
+            s += vehicle.kv_inv[i, j] * ws.rv[j]
+        ws.pv[i] = s
+
+
+# --- 2. locate the wheels ------------------------------------------------------------
+
+@numba.njit(cache=True)
+def locate_wheels(step, track, wheels, ctl, ws):
+    """Stage 2: the element under each wheel and the shape-function weights ws.herm
+    (n_w, 4) of the rail deflection at the wheel (:mod:`vtirun.solver.shapes`); when a
+    wheel enters a new element, its DOFs ws.dofs and their compliance columns ws.cols."""
+    t = step * ctl.dt
+    for w in range(wheels.x0.size):
+        x = wheels.x0[w] + wheels.speed * t
+        e = ws.elem[w]
+        if e < 0 or x < track.nodes_x[e] or x >= track.nodes_x[e + 1]:
+            e = _enter_element(track, ws, w, wheels.rail[w], e, element_at(track.nodes_x, x))
+        h0, h1, h2, h3 = weights(track.nodes_x, track.shear_phi, wheels.rail[w], e, x)
+        ws.herm[w, 0] = h0
+        ws.herm[w, 1] = h1
+        ws.herm[w, 2] = h2
+        ws.herm[w, 3] = h3
+
+
+@numba.njit(cache=True)
+def _enter_element(track, ws, w, r, e, e_new):
+    """Wheel w on rail r moves from element e (-1: none) into e_new: the compliance
+    columns of the DOFs z, phi of both its nodes (those of the first node are the last
+    element's second when it comes from the element before) and its DOFs. Returns e_new."""
+    if e >= 0 and e_new == e + 1:
+        ws.cols[w, 0] = ws.cols[w, 2]
+        ws.cols[w, 1] = ws.cols[w, 3]
+        ws.span[w, 0] = ws.span[w, 2]
+        ws.span[w, 1] = ws.span[w, 3]
+        _fill_columns(track, ws, w, 2, r, e_new + 1)
+    else:
+        _fill_columns(track, ws, w, 0, r, e_new)
+        _fill_columns(track, ws, w, 2, r, e_new + 1)
+    ws.elem[w] = e_new
+    ws.dofs[w, 0] = track.rail_dof_z[r, e_new]
+    ws.dofs[w, 1] = track.rail_dof_phi[r, e_new]
+    ws.dofs[w, 2] = track.rail_dof_z[r, e_new + 1]
+    ws.dofs[w, 3] = track.rail_dof_phi[r, e_new + 1]
+    return e_new
+
+
+@numba.njit(cache=True)
+def _fill_columns(track, ws, w, slot0, r, node):
+    """Compliance columns of the z and slope DOFs of ``node`` of rail r into
+    ws.cols[w, slot0:slot0+2].
+
+    ws.span[w, k] = (lo, hi) bounds the entries above 1e-17 of the column's peak:
+    the effective stiffness is dominated by M/(beta dt^2), so its inverse decays
+    fast away from the loaded DOF and the state update only needs that window.
+    """
+    cols, span, unit = ws.cols, ws.span, ws.unit
+    n = unit.size
+    for k in range(slot0, slot0 + 2):
+        d = track.rail_dof_z[r, node] if k == slot0 else track.rail_dof_phi[r, node]
+        if d < 0:
+            cols[w, k, :] = 0.0
+            span[w, k, 0] = 0
+            span[w, k, 1] = 0
+            continue
+        unit[d] = 1.0
+        band_solve(track.ut, track.urow, track.inv_diag, track.bw, unit, cols[w, k])
+        unit[d] = 0.0
+        c = cols[w, k]
+        small = 1e-17 * abs(c[d])
+        lo = 0
+        while abs(c[lo]) <= small:  # scanning from the ends keeps every entry above the threshold
+            lo += 1
+        hi = n
+        while abs(c[hi - 1]) <= small:
+            hi -= 1
+        span[w, k, 0] = lo
+        span[w, k, 1] = hi
+
+
+# --- 3. contact Newton ---------------------------------------------------------------
+
+@numba.njit(cache=True)
+def contact_newton(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws):
+    """Stage 3: the contact forces wheels.force and the nonlinear springs' corrections
+    nl.r of the step. The reduced problem (delta = delta0 - H F + B r) is solved by
+    Newton on the wheels and the springs in the active set; then the springs outside
+    it are checked and any that changed state join it, and Newton runs again.
+
+    Returns the number of springs in the active set (their indices in ws.act), or -1
+    on a failure (out.status): a non-finite approach or a force over the limit."""
+    if not _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
+        return -1
+    nw = wheels.force.size
+    na = 0
+    if step > 0:
+        for j in range(nl.sup.size):
+            if nl.active[j]:
+                ws.act[na] = j
+                na += 1
+    given = wheels.given_force.shape[0] > 0  # an applied load, not a wheel: no contact problem
+    if given:
+        for w in range(nw):
+            wheels.force[w] = wheels.given_force[step, w]
+    kh = c3.kh if c3.on else wheels.k_hertz
+    it = 0
+    sweeps = 0
+    stuck = False
+    while True:
+        it_sweep = _newton(ctl, sup, nl, c3, wheels.force, kh, given, ws, na)
+        it += it_sweep
+        stuck = stuck or it_sweep == ctl.max_iter
+        _trial_compressions(wheels.force, nl, ws, na)
+        if step == 0:
+            break
+        na, joined = _join(ctl.nm, sup, nl, ws, na)
+        sweeps += 1
+        if joined == 0 or sweeps > nl.sup.size:
+            break
+    out.iterations[step] = ctl.max_iter if stuck else it
+    if given:
+        out.iterations[step] = 0
+    for w in range(nw):
+        if not wheels.force[w] <= ctl.force_limit:  # also true for NaN
+            _fail(out.status, NON_FINITE, w, step)
+            return -1
+    return na
+
+
+@numba.njit(cache=True)
+def _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
+    """The contact problem reduced to the wheels and the nonlinear springs: the approach
+    ws.delta0 (n_w,) [m] of each wheel without the unknown forces, the coupled
+    compliance ws.ht (n_w, n_w) and ws.bw_j (n_w, n_j), and each spring's compression
+    without the unknown forces (ws.z0) and its state at the last step (ws.zo, vo, ao).
+    At step 0 the start state is in equilibrium: H = 0. False (out.status) when an
+    approach is not finite (a NaN gap would read as lost contact)."""
+    nw = wheels.force.size
+    dofs, herm, p, bc = ws.dofs, ws.herm, ws.p, vehicle.bc
+    for w in range(nw):
+        zr = 0.0
+        for k in range(4):
+            d = dofs[w, k]
+            if d >= 0:
+                zr += herm[w, k] * p[d]
+        zw = 0.0
+        for j in range(vehicle.uv.size):
+            zw += bc[w, j] * ws.pv[j]
+        ws.delta0[w] = zw - zr - wheels.irregularity[step, w] - (c3.irr[w] if c3.on else 0.0)
+        if not np.isfinite(ws.delta0[w]):
+            _fail(out.status, NON_FINITE, w, step)
+            return False
+    _compliance(nl, ws)
+    for j in range(nl.sup.size):
+        i_s = nl.sup[j]
+        ws.z0[j] = _row(sup.idx, sup.coef, i_s, p)
+        ws.zo[j] = _row(sup.idx, sup.coef, i_s, track.u)
+        ws.vo[j] = _row(sup.idx, sup.coef, i_s, track.v)
+        ws.ao[j] = _row(sup.idx, sup.coef, i_s, track.a)
+    if step == 0:
+        for w in range(nw):
+            for q in range(nw):
+                ws.ht[w, q] = 0.0  # the initial state is already in equilibrium
+    return True
+
+
+@numba.njit(cache=True)
+def _compliance(nl, ws):
+    """ws.ht[w, q]: rail deflection at wheel w per unit force of wheel q plus the
+    vehicle's ws.hv; ws.bw_j[w, j]: at wheel w per unit upward force of spring j [m/N]."""
+    dofs, herm, cols = ws.dofs, ws.herm, ws.cols
+    nw = dofs.shape[0]
+    for w in range(nw):
+        for q in range(nw):
+            s = 0.0
+            for k in range(4):
+                d = dofs[w, k]
+                if d >= 0:
+                    g = 0.0
+                    for l in range(4):
+                        g += cols[q, l, d] * herm[q, l]
+                    s += herm[w, k] * g
+            ws.ht[w, q] = s + ws.hv[w, q]
+        for j in range(nl.sup.size):
+            s = 0.0
+            for k in range(4):
+                d = dofs[w, k]
+                if d >= 0:
+                    s += herm[w, k] * nl.cols[j, d]
+            ws.bw_j[w, j] = s
+
+
+@numba.njit(cache=True)
+def _newton(ctl, sup, nl, c3, force, kh, given, ws, na):
+    """Newton on the wheel forces and the na springs in ws.act until every residual is
+    within ctl.tol_force or ctl.max_iter iterations; returns the iterations."""
+    nw = force.size
+    it_sweep = 0
+    while it_sweep < ctl.max_iter:
+        worst = _wheel_rows(force, kh, given, c3, nl, ws, na)
+        worst = _spring_rows(force, ctl.nm, sup, nl, ws, na, worst)
+        if worst <= ctl.tol_force:
+            break
+        n = nw + na
+        _solve_small(ws.jac[:n, :n], ws.res[:n])
+        for w in range(nw):
+            force[w] = max(force[w] - ws.res[w], 0.0)
+        for m in range(na):
+            nl.r[ws.act[m]] -= ws.res[nw + m]
+        it_sweep += 1
+    return it_sweep
+
+
+@numba.njit(cache=True)
+def _wheel_rows(force, kh, given, c3, nl, ws, na):
+    """The wheels' rows of the residual ws.res and the Jacobian ws.jac: F - (delta / K_H)^1.5
+    (plus the second point's spring in a two-point contact), or F - given for an applied
+    load. Returns the largest |residual|."""
+    nw = force.size
+    delta0, ht, bw_j, act, res, jac = ws.delta0, ws.ht, ws.bw_j, ws.act, ws.res, ws.jac
+    worst = 0.0
+    for w in range(nw):
+        d = delta0[w]
+        for q in range(nw):
+            d -= ht[w, q] * force[q]
+        for m in range(na):
+            d += bw_j[w, act[m]] * nl.r[act[m]]
+        if given:
+            g = force[w]
+            dg = 0.0
+        elif d > 0.0:
+            g = (d / kh[w]) ** 1.5
+            dg = 1.5 * np.sqrt(d) / kh[w] ** 1.5
+            if c3.on and c3.kh2[w] > 0.0 and d > c3.irr2[w]:
+                d2 = d - c3.irr2[w]  # the second point (nose and wing rail together)
+                g += (d2 / c3.kh2[w]) ** 1.5
+                dg += 1.5 * np.sqrt(d2) / c3.kh2[w] ** 1.5
+        else:
+            g = 0.0
+            dg = 0.0
+        res[w] = force[w] - g
+        worst = max(worst, abs(res[w]))
+        for q in range(nw):
+            jac[w, q] = dg * ht[w, q]
+        jac[w, w] += 1.0
+        for m in range(na):
+            jac[w, nw + m] = -dg * bw_j[w, act[m]]
+    return worst
+
+
+@numba.njit(cache=True)
+def _spring_rows(force, nm, sup, nl, ws, na, worst):
+    """The active springs' rows of ws.res and ws.jac: r_j - (true force - P0 - linear
+    part) at the compression the forces give (see :mod:`vtirun.solver.supports`).
+    Returns the largest |residual|, ``worst`` included."""
+    a1, a4, a5 = nm[1], nm[4], nm[5]
+    nw = force.size
+    bw_j, act, res, jac = ws.bw_j, ws.act, ws.res, ws.jac
+    for m in range(na):
+        j = act[m]
+        z = ws.z0[j]
+        for w in range(nw):
+            z += bw_j[w, j] * force[w]
+        for mm in range(na):
+            z -= nl.g[j, act[mm]] * nl.r[act[mm]]
+        zd = a1 * (z - ws.zo[j]) - a4 * ws.vo[j] - a5 * ws.ao[j]
+        i_s = nl.sup[j]
+        ftot = sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd
+        if z > nl.g_eff[j] and ftot > 0.0:
+            phi = ftot - nl.p0[j] - nl.kl[j] * z - nl.cl[j] * zd
+            kap = sup.k[i_s] - nl.kl[j] + a1 * (sup.c[i_s] - nl.cl[j])
+        else:
+            phi = -nl.p0[j] - nl.kl[j] * z - nl.cl[j] * zd
+            kap = -(nl.kl[j] + a1 * nl.cl[j])
+        res[nw + m] = nl.r[j] - phi
+        worst = max(worst, abs(res[nw + m]))
+        for w in range(nw):
+            jac[nw + m, w] = -kap * bw_j[w, j]
+        for mm in range(na):
+            jac[nw + m, nw + mm] = kap * nl.g[j, act[mm]]
+        jac[nw + m, nw + m] += 1.0
+    return worst
 
 
 @numba.njit(cache=True)
@@ -82,492 +486,241 @@ def _solve_small(a, b):
 
 
 @numba.njit(cache=True)
-def _fill_columns(cols, span, w, slot0, dof_z, dof_phi, node, ut, urow, inv_diag, bw, unit):
-    """Compliance columns of the z and slope DOFs of ``node`` into cols[w, slot0:slot0+2].
-
-    span[w, k] = (lo, hi) bounds the entries above 1e-17 of the column's peak:
-    the effective stiffness is dominated by M/(beta dt^2), so its inverse decays
-    fast away from the loaded DOF and the state update only needs that window.
-    """
-    n = unit.size
-    for k in range(slot0, slot0 + 2):
-        d = dof_z[node] if k == slot0 else dof_phi[node]
-        if d < 0:
-            cols[w, k, :] = 0.0
-            span[w, k, 0] = 0
-            span[w, k, 1] = 0
-            continue
-        unit[d] = 1.0
-        band_solve(ut, urow, inv_diag, bw, unit, cols[w, k])
-        unit[d] = 0.0
-        c = cols[w, k]
-        small = 1e-17 * abs(c[d])
-        lo = 0
-        while abs(c[lo]) <= small:  # scanning from the ends keeps every entry above the threshold
-            lo += 1
-        hi = n
-        while abs(c[hi - 1]) <= small:
-            hi -= 1
-        span[w, k, 0] = lo
-        span[w, k, 1] = hi
+def _trial_compressions(force, nl, ws, na):
+    """ws.zs: the compression [m] of every nonlinear spring with these forces."""
+    for j in range(nl.sup.size):
+        z = ws.z0[j]
+        for w in range(force.size):
+            z += ws.bw_j[w, j] * force[w]
+        for m in range(na):
+            z -= nl.g[j, ws.act[m]] * nl.r[ws.act[m]]
+        ws.zs[j] = z
 
 
 @numba.njit(cache=True)
-def run(
-    # track: mass and damping (CSR), factor of the effective stiffness
-    m_data, c_data, mc_ind, mc_ptr, ut, urow, inv_diag, bw,
-    dt, nm,                  # time step [s], Newmark constants a0..a7 (8,)
-    u, v, a,                 # track state (ndof,), updated in place
-    # vehicle (dense): effective inverse, mass, damping, load, contact rows
-    kv_inv, mv, cv, fv, bc, uv, vv, av,
-    # wheels
-    wheel_x0, speed, wheel_rail, nodes_x, rail_dof_z, rail_dof_phi,
-    shear_phi,               # (2, n_el) Timoshenko shear parameter of each rail element
-    irregularity,            # (n_steps + 1, n_w) [m], positive = rail surface lower
-    k_hertz,                 # (n_w,) [m/N^(2/3)]
-    given_force,             # (n_steps + 1, n_w) applied forces [N], or (0, n_w) to solve the contact
-    force,                   # (n_w,) initial contact forces [N], updated in place
-    tol_force, max_iter,
-    # trackbed springs (n_sup): rows (n_sup, 2), stiffness and damping, sleeper end, share of it,
-    # and the index among the nonlinear springs (-1: linear)
-    sup_idx, sup_coef, sup_k, sup_c, sup_end, sup_w, sup_nl,
-    # nonlinear springs (n_j): see :mod:`vtirun.solver.supports`
-    nl_sup, nl_cols, nl_span, nl_g, nl_kl, nl_cl, nl_geff, nl_p0, nl_r, nl_active, nl_events,
-    pad_idx, pad_coef, pad_k, pad_c,        # rail pads (n_p, 3)
-    obs_idx, obs_coef,                      # further observed combinations (n_o, m), envelopes only
-    # 3-D contact (see vtirun.solver.contact3d; empty arrays when lat_on is False)
-    lat_on, c3_packed, c3_xtab, c3_par, c3_fi, ws_dofs, rail_dof_all, phi_lat,
-    c3_look, c3_herm, c3_kh, c3_irr, c3_theta, c3_fv, c3_exi, c3_exv, c3_out, c3_status, c3_irr2, c3_kh2,
-    c3_two, out_contact,
-    decimation,
-    env_start,               # first step that enters the envelopes (the end of the lead-in)
-    force_limit,             # [N] a contact force above it has grown without bound: the run diverged
-    status,                  # (3,) int64 set on failure: (code, wheel or wheelset, step), see STATUS
-    # outputs
-    out_force, out_wheel_z, out_rail_z,     # (n_steps + 1, n_w)
-    out_end_z, out_end_f, out_pad_f,        # (n_hist, n_e), (n_hist, n_e), (n_hist, n_p)
-    env_end, env_pad,                       # (7, n_e), (1, n_p) running envelopes
-    env_sup, env_obs,                       # (4, n_sup): max/min compression, max/min force; (2, n_o) max/min
-    out_iter,                               # (n_steps + 1,) Newton iterations
-    cols, span, elem, ez_prev,              # persistent workspace, see :func:`workspace`
-    step_start, step_stop,                  # run steps step_start .. step_stop - 1
-):
-    ndof = u.size
-    nw = wheel_x0.size
-    nv = uv.size
-    nj = nl_sup.size
-    nx = nw + nj
-    a0, a1, a2, a3, a4, a5, a6, a7 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5], nm[6], nm[7]
+def _join(nm, sup, nl, ws, na):
+    """The springs outside the active set whose trial state is not their usual one join
+    it. Returns (the new size of the active set, how many joined)."""
+    a1, a4, a5 = nm[1], nm[4], nm[5]
+    joined = 0
+    for j in range(nl.sup.size):
+        if nl.active[j]:
+            continue
+        z = ws.zs[j]
+        zd = a1 * (z - ws.zo[j]) - a4 * ws.vo[j] - a5 * ws.ao[j]
+        i_s = nl.sup[j]
+        ftot = sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd
+        touching = z > nl.g_eff[j] and ftot > 0.0
+        if touching != (nl.kl[j] > 0.0):
+            nl.active[j] = True
+            ws.act[na] = j
+            na += 1
+            joined += 1
+    return na, joined
 
-    # workspaces (allocated once per run, never inside the loop)
-    w1 = np.empty(ndof)
-    w2 = np.empty(ndof)
-    rhs = np.empty(ndof)
-    p = np.empty(ndof)
-    unit = np.zeros(ndof)
-    u_new = np.empty(ndof)
-    dofs = np.empty((nw, 4), np.int64)
-    herm = np.empty((nw, 4))
-    rv = np.empty(nv)
-    pv = np.empty(nv)
-    qv = kv_inv @ bc.T                   # (nv, nw)
-    hv = bc @ qv                         # (nw, nw)
-    ht = np.empty((nw, nw))
-    delta0 = np.empty(nw)
-    jac = np.empty((nx, nx))
-    res = np.empty(nx)
-    bw_j = np.empty((nw, nj))            # rail deflection at wheel w per unit upward force of spring j
-    z0_j = np.empty(nj)                  # compression of spring j without the unknown forces
-    zo_j = np.empty(nj)                  # ... and its compression, velocity, acceleration at the last step
-    vo_j = np.empty(nj)
-    ao_j = np.empty(nj)
-    zs_j = np.empty(nj)                  # trial compression
-    act = np.empty(nj, np.int64)         # the springs in the Newton system
-    contact_j = np.empty(nj, np.bool_)
-    n_e = env_end.shape[1]
-    n_sup = sup_k.size
-    n_p = pad_k.size
-    n_o = obs_idx.shape[0]
-    e_z = np.empty(n_e)
-    e_zd = np.empty(n_e)
-    e_zdd = np.empty(n_e)
-    e_f = np.empty(n_e)
-    e_pw = np.empty(n_e)
-    c3_x = np.empty(nw)
-    for w in range(nw):
-        elem[w] = -1  # the DOF list of each wheel is rebuilt on entry
-    for j in range(nj):
-        contact_j[j] = nl_kl[j] > 0.0 if nl_r[j] == 0.0 else nl_kl[j] == 0.0
 
-    kh = c3_kh if lat_on else k_hertz
-    for step in range(step_start, step_stop):
-        t = step * dt
-        if lat_on:
-            for w in range(nw):
-                c3_x[w] = wheel_x0[w] + speed * t
-            step_contact(c3_packed, c3_xtab, c3_par[0], c3_par[1], c3_par[2], c3_fi, c3_par[3], c3_par[4], speed,
-                         c3_par[5],
-                         c3_x, force, c3_theta, ws_dofs, uv, vv, u, nodes_x, rail_dof_all, phi_lat, shear_phi,
-                         c3_look, c3_herm, c3_kh, c3_irr, c3_fv, c3_exi, c3_exv, c3_out, c3_status,
-                         c3_two, c3_irr2, c3_kh2)
-            if c3_status[0] != 0:
-                status[0] = CONTACT_LOST
-                status[1] = c3_status[0] - 1
-                status[2] = step
-                return
-        if step > 0:
-            # --- predictors: the known (history) part of the new state
-            for i in range(ndof):
-                w1[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-                w2[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-            _history_force(m_data, c_data, mc_ind, mc_ptr, w1, w2, rhs)
-            if lat_on:
-                for i in range(c3_exi.size):
-                    if c3_exi[i] >= 0:
-                        rhs[c3_exi[i]] += c3_exv[i]
-            band_solve(ut, urow, inv_diag, bw, rhs, p)
-            for i in range(nv):
-                s = fv[i] + (c3_fv[i] if lat_on else 0.0)
-                for j in range(nv):
-                    s += mv[i, j] * (a0 * uv[j] + a2 * vv[j] + a3 * av[j])
-                    s += cv[i, j] * (a1 * uv[j] + a4 * vv[j] + a5 * av[j])
-                rv[i] = s
-            for i in range(nv):
-                s = 0.0
-                for j in range(nv):
-                    s += kv_inv[i, j] * rv[j]
-                pv[i] = s
-        else:
-            p[:] = u
-            pv[:] = uv
+# --- 4. advance ----------------------------------------------------------------------
 
-        # --- where the wheels are: element, shape-function weights, compliance columns
-        for w in range(nw):
-            x = wheel_x0[w] + speed * t
-            e = elem[w]
-            if e < 0 or x < nodes_x[e] or x >= nodes_x[e + 1]:
-                e_new = np.searchsorted(nodes_x, x, side="right") - 1
-                e_new = min(max(e_new, 0), nodes_x.size - 2)
-                r = wheel_rail[w]
-                if e >= 0 and e_new == e + 1:
-                    cols[w, 0] = cols[w, 2]
-                    cols[w, 1] = cols[w, 3]
-                    span[w, 0] = span[w, 2]
-                    span[w, 1] = span[w, 3]
-                    _fill_columns(cols, span, w, 2, rail_dof_z[r], rail_dof_phi[r], e_new + 1, ut, urow, inv_diag, bw, unit)
-                else:
-                    _fill_columns(cols, span, w, 0, rail_dof_z[r], rail_dof_phi[r], e_new, ut, urow, inv_diag, bw, unit)
-                    _fill_columns(cols, span, w, 2, rail_dof_z[r], rail_dof_phi[r], e_new + 1, ut, urow, inv_diag, bw, unit)
-                e = e_new
-                elem[w] = e
-                dofs[w, 0] = rail_dof_z[r, e]
-                dofs[w, 1] = rail_dof_phi[r, e]
-                dofs[w, 2] = rail_dof_z[r, e + 1]
-                dofs[w, 3] = rail_dof_phi[r, e + 1]
-            le = nodes_x[e + 1] - nodes_x[e]
-            xi = (x - nodes_x[e]) / le
-            x2 = xi * xi
-            x3 = x2 * xi
-            ph = shear_phi[wheel_rail[w], e]
-            b = 0.5 * ph * (xi - x2)
-            s = 1.0 / (1.0 + ph)
-            herm[w, 0] = (1.0 - 3.0 * x2 + 2.0 * x3 + ph * (1.0 - xi)) * s
-            herm[w, 1] = le * (xi - 2.0 * x2 + x3 + b) * s
-            herm[w, 2] = (3.0 * x2 - 2.0 * x3 + ph * xi) * s
-            herm[w, 3] = le * (x3 - x2 - b) * s
+@numba.njit(cache=True)
+def advance(step, track, vehicle, wheels, ctl, nl, out, ws, na):
+    """Stage 4: the new track state u = p + sum_w F_w G_w - sum_j r_j Kbar^-1 t_j, the
+    vehicle's uv = pv - qv F, and their velocities and accelerations (Newmark). Step 0
+    keeps the start state. False (out.status) when the new state is not finite."""
+    if step == 0:
+        return True
+    _new_displacement(wheels.force, nl, ws, na)
+    check = _track_update(track, ctl.nm, ws)  # any NaN or inf in the new accelerations makes the sum non-finite
+    check = _vehicle_update(vehicle, wheels.force, ctl.nm, ws, check)
+    if not np.isfinite(check):
+        _fail(out.status, NON_FINITE, -1, step)
+        return False
+    return True
 
-        # --- reduced contact problem: delta = delta0 - H F + B r
-        for w in range(nw):
-            zr = 0.0
+
+@numba.njit(cache=True)
+def _new_displacement(force, nl, ws, na):
+    """ws.u_new = p + the wheels' forces on their compliance columns - the active
+    springs' corrections on theirs (each over the span of its column)."""
+    u_new, cols, span = ws.u_new, ws.cols, ws.span
+    for i in range(u_new.size):
+        u_new[i] = ws.p[i]
+    for w in range(force.size):
+        if force[w] != 0.0:
             for k in range(4):
-                d = dofs[w, k]
-                if d >= 0:
-                    zr += herm[w, k] * p[d]
-            zw = 0.0
-            for j in range(nv):
-                zw += bc[w, j] * pv[j]
-            delta0[w] = zw - zr - irregularity[step, w] - (c3_irr[w] if lat_on else 0.0)
-            if not np.isfinite(delta0[w]):  # a NaN gap would read as lost contact
-                status[0] = NON_FINITE
-                status[1] = w
-                status[2] = step
-                return
-            for q in range(nw):
-                s = 0.0
-                for k in range(4):
-                    d = dofs[w, k]
-                    if d >= 0:
-                        g = 0.0
-                        for l in range(4):
-                            g += cols[q, l, d] * herm[q, l]
-                        s += herm[w, k] * g
-                ht[w, q] = s + hv[w, q]
-            for j in range(nj):
-                s = 0.0
-                for k in range(4):
-                    d = dofs[w, k]
-                    if d >= 0:
-                        s += herm[w, k] * nl_cols[j, d]
-                bw_j[w, j] = s
-        for j in range(nj):
-            i_s = nl_sup[j]
-            z0_j[j] = _row(sup_idx, sup_coef, i_s, p)
-            zo_j[j] = _row(sup_idx, sup_coef, i_s, u)
-            vo_j[j] = _row(sup_idx, sup_coef, i_s, v)
-            ao_j[j] = _row(sup_idx, sup_coef, i_s, a)
-        if step == 0:
-            for w in range(nw):
-                for q in range(nw):
-                    ht[w, q] = 0.0  # the initial state is already in equilibrium
-        it = 0
-        na = 0
-        if step > 0:
-            for j in range(nj):
-                if nl_active[j]:
-                    act[na] = j
-                    na += 1
-        if given_force.shape[0] > 0:  # an applied load, not a wheel: no contact problem
-            for w in range(nw):
-                force[w] = given_force[step, w]
-        sweeps = 0
-        stuck = False
-        while True:
-            # Newton on the wheel forces and the springs in the active set; then the
-            # springs outside it are checked and any that changed state join it
-            it_sweep = 0
-            while it_sweep < max_iter:
-                worst = 0.0
-                n = nw + na
-                for w in range(nw):
-                    d = delta0[w]
-                    for q in range(nw):
-                        d -= ht[w, q] * force[q]
-                    for m in range(na):
-                        d += bw_j[w, act[m]] * nl_r[act[m]]
-                    if given_force.shape[0] > 0:
-                        g = force[w]
-                        dg = 0.0
-                    elif d > 0.0:
-                        g = (d / kh[w]) ** 1.5
-                        dg = 1.5 * np.sqrt(d) / kh[w] ** 1.5
-                        if lat_on and c3_kh2[w] > 0.0 and d > c3_irr2[w]:
-                            d2 = d - c3_irr2[w]  # the second point (nose and wing rail together)
-                            g += (d2 / c3_kh2[w]) ** 1.5
-                            dg += 1.5 * np.sqrt(d2) / c3_kh2[w] ** 1.5
-                    else:
-                        g = 0.0
-                        dg = 0.0
-                    res[w] = force[w] - g
-                    worst = max(worst, abs(res[w]))
-                    for q in range(nw):
-                        jac[w, q] = dg * ht[w, q]
-                    jac[w, w] += 1.0
-                    for m in range(na):
-                        jac[w, nw + m] = -dg * bw_j[w, act[m]]
-                for m in range(na):
-                    j = act[m]
-                    z = z0_j[j]
-                    for w in range(nw):
-                        z += bw_j[w, j] * force[w]
-                    for mm in range(na):
-                        z -= nl_g[j, act[mm]] * nl_r[act[mm]]
-                    zd = a1 * (z - zo_j[j]) - a4 * vo_j[j] - a5 * ao_j[j]
-                    i_s = nl_sup[j]
-                    ftot = sup_k[i_s] * (z - nl_geff[j]) + sup_c[i_s] * zd
-                    if z > nl_geff[j] and ftot > 0.0:
-                        phi = ftot - nl_p0[j] - nl_kl[j] * z - nl_cl[j] * zd
-                        kap = sup_k[i_s] - nl_kl[j] + a1 * (sup_c[i_s] - nl_cl[j])
-                    else:
-                        phi = -nl_p0[j] - nl_kl[j] * z - nl_cl[j] * zd
-                        kap = -(nl_kl[j] + a1 * nl_cl[j])
-                    res[nw + m] = nl_r[j] - phi
-                    worst = max(worst, abs(res[nw + m]))
-                    for w in range(nw):
-                        jac[nw + m, w] = -kap * bw_j[w, j]
-                    for mm in range(na):
-                        jac[nw + m, nw + mm] = kap * nl_g[j, act[mm]]
-                    jac[nw + m, nw + m] += 1.0
-                if worst <= tol_force:
-                    break
-                _solve_small(jac[:n, :n], res[:n])
-                for w in range(nw):
-                    force[w] = max(force[w] - res[w], 0.0)
-                for m in range(na):
-                    nl_r[act[m]] -= res[nw + m]
-                it_sweep += 1
-            it += it_sweep
-            stuck = stuck or it_sweep == max_iter
-            # trial compression of every nonlinear spring with these forces
-            joined = 0
-            for j in range(nj):
-                z = z0_j[j]
-                for w in range(nw):
-                    z += bw_j[w, j] * force[w]
-                for m in range(na):
-                    z -= nl_g[j, act[m]] * nl_r[act[m]]
-                zs_j[j] = z
-            if step == 0:
-                break
-            for j in range(nj):
-                if nl_active[j]:
-                    continue
-                z = zs_j[j]
-                zd = a1 * (z - zo_j[j]) - a4 * vo_j[j] - a5 * ao_j[j]
-                i_s = nl_sup[j]
-                ftot = sup_k[i_s] * (z - nl_geff[j]) + sup_c[i_s] * zd
-                touching = z > nl_geff[j] and ftot > 0.0
-                if touching != (nl_kl[j] > 0.0):
-                    nl_active[j] = True
-                    act[na] = j
-                    na += 1
-                    joined += 1
-            sweeps += 1
-            if joined == 0 or sweeps > nj:
-                break
-        out_iter[step] = max_iter if stuck else it
-        if given_force.shape[0] > 0:
-            out_iter[step] = 0
-        for w in range(nw):
-            if not force[w] <= force_limit:  # also true for NaN
-                status[0] = NON_FINITE
-                status[1] = w
-                status[2] = step
-                return
-
-        if step > 0:
-            # --- new track and vehicle states
-            for i in range(ndof):
-                u_new[i] = p[i]
-            for w in range(nw):
-                if force[w] != 0.0:
-                    for k in range(4):
-                        f = force[w] * herm[w, k]
-                        if f != 0.0:
-                            for i in range(span[w, k, 0], span[w, k, 1]):
-                                u_new[i] += f * cols[w, k, i]
-            for m in range(na):
-                j = act[m]
-                f = nl_r[j]
+                f = force[w] * ws.herm[w, k]
                 if f != 0.0:
-                    for i in range(nl_span[j, 0], nl_span[j, 1]):
-                        u_new[i] -= f * nl_cols[j, i]
-            check = 0.0  # any NaN or inf in the new accelerations makes the sum non-finite
-            for i in range(ndof):
-                acc = a0 * (u_new[i] - u[i]) - a2 * v[i] - a3 * a[i]
-                v[i] += a6 * a[i] + a7 * acc
-                a[i] = acc
-                u[i] = u_new[i]
-                check += acc
-            for i in range(nv):
-                s = pv[i]
-                for w in range(nw):
-                    s -= qv[i, w] * force[w]
-                acc = a0 * (s - uv[i]) - a2 * vv[i] - a3 * av[i]
-                vv[i] += a6 * av[i] + a7 * acc
-                av[i] = acc
-                uv[i] = s
-                check += acc
-            if not np.isfinite(check):
-                status[0] = NON_FINITE
-                status[1] = -1
-                status[2] = step
-                return
-
-        # --- observations
-        if lat_on:
-            finish_outputs(force, c3_theta, c3_out, out_contact[step])
-        for w in range(nw):
-            out_force[step, w] = force[w]
-            zw = 0.0
-            for j in range(nv):
-                zw += bc[w, j] * uv[j]
-            out_wheel_z[step, w] = zw
-            zr = 0.0
-            for k in range(4):
-                d = dofs[w, k]
-                if d >= 0:
-                    zr += herm[w, k] * u[d]
-            out_rail_z[step, w] = zr
-        hist = step % decimation == 0
-        row = step // decimation
-        for e in range(n_e):
-            e_z[e] = 0.0
-            e_zd[e] = 0.0
-            e_zdd[e] = 0.0
-            e_f[e] = 0.0
-            e_pw[e] = 0.0
-        for i_s in range(n_sup):
-            z = _row(sup_idx, sup_coef, i_s, u)
-            zd = _row(sup_idx, sup_coef, i_s, v)
-            zdd = _row(sup_idx, sup_coef, i_s, a)
-            j = sup_nl[i_s]
-            if j < 0:
-                f = sup_k[i_s] * z + sup_c[i_s] * zd
-                fd = sup_c[i_s] * zd
-            else:
-                f = nl_kl[j] * z + nl_cl[j] * zd + nl_r[j]
-                touching = z > nl_geff[j] and sup_k[i_s] * (z - nl_geff[j]) + sup_c[i_s] * zd > 0.0
-                fd = sup_c[i_s] * zd if touching else 0.0
-                if step > 0 and touching != contact_j[j]:
-                    if touching:
-                        nl_events[j, 1] += 1
-                        if nl_events[j, 2] < 0:
-                            nl_events[j, 2] = step
-                    else:
-                        nl_events[j, 0] += 1
-                contact_j[j] = touching
-            if step >= env_start:
-                env_sup[0, i_s] = max(env_sup[0, i_s], z)
-                env_sup[1, i_s] = min(env_sup[1, i_s], z)
-                env_sup[2, i_s] = max(env_sup[2, i_s], f)
-                env_sup[3, i_s] = min(env_sup[3, i_s], f)
-            e = sup_end[i_s]
-            e_z[e] += sup_w[i_s] * z
-            e_zd[e] += sup_w[i_s] * zd
-            e_zdd[e] += sup_w[i_s] * zdd
-            e_f[e] += f
-            e_pw[e] += fd * zd
-        enveloped = step >= env_start
-        for e in range(n_e):
-            z = e_z[e]
-            zd = e_zd[e]
-            f = e_f[e]
-            if enveloped:
-                env_end[0, e] = max(env_end[0, e], z)
-                env_end[1, e] = max(env_end[1, e], abs(zd))
-                env_end[2, e] = max(env_end[2, e], abs(e_zdd[e]))
-                env_end[3, e] = max(env_end[3, e], f)
-                env_end[4, e] = max(env_end[4, e], f * z)
-                env_end[6, e] = max(env_end[6, e], f * zd)
-                if step > env_start:
-                    # trapezoidal rule on the damper power
-                    env_end[5, e] += 0.5 * dt * (e_pw[e] + ez_prev[e])
-            ez_prev[e] = e_pw[e]
-            if hist:
-                out_end_z[row, e] = z
-                out_end_f[row, e] = f
-        for e in range(n_p):
-            f = pad_k[e] * _row(pad_idx, pad_coef, e, u) + pad_c[e] * _row(pad_idx, pad_coef, e, v)
-            if enveloped:
-                env_pad[0, e] = max(env_pad[0, e], f)
-            if hist:
-                out_pad_f[row, e] = f
-        for e in range(n_o):
-            if enveloped:
-                z = _row(obs_idx, obs_coef, e, u)
-                env_obs[0, e] = max(env_obs[0, e], z)
-                env_obs[1, e] = min(env_obs[1, e], z)
-        # springs back in their default state leave the Newton system
-        for m in range(na):
-            j = act[m]
-            if contact_j[j] == (nl_kl[j] > 0.0) and abs(nl_r[j]) <= tol_force:
-                nl_r[j] = 0.0
-                nl_active[j] = False
+                    for i in range(span[w, k, 0], span[w, k, 1]):
+                        u_new[i] += f * cols[w, k, i]
+    for m in range(na):
+        j = ws.act[m]
+        f = nl.r[j]
+        if f != 0.0:
+            for i in range(nl.span[j, 0], nl.span[j, 1]):
+                u_new[i] -= f * nl.cols[j, i]
 
 
-def workspace(n_wheels: int, ndof: int, n_ends: int):
-    """Arrays the kernel keeps between calls: compliance columns (n_w, 4, ndof) and
-    their nonzero spans (n_w, 4, 2), element under each wheel (n_w,), previous
-    trackbed damper power per sleeper end (n_e,)."""
-    return (np.zeros((n_wheels, 4, ndof)), np.zeros((n_wheels, 4, 2), np.int64),
-            -np.ones(n_wheels, np.int64), np.zeros(n_ends))
+@numba.njit(cache=True)
+def _track_update(track, nm, ws):
+    """Newmark update of the track to ws.u_new; returns the sum of the new accelerations."""
+    a0, a2, a3, a6, a7 = nm[0], nm[2], nm[3], nm[6], nm[7]
+    u, v, a, u_new = track.u, track.v, track.a, ws.u_new
+    check = 0.0
+    for i in range(u.size):
+        acc = a0 * (u_new[i] - u[i]) - a2 * v[i] - a3 * a[i]
+        v[i] += a6 * a[i] + a7 * acc
+        a[i] = acc
+        u[i] = u_new[i]
+        check += acc
+    return check
+
+
+@numba.njit(cache=True)
+def _vehicle_update(vehicle, force, nm, ws, check):
+    """Newmark update of the vehicle to pv - qv F; returns ``check`` plus the sum of
+    the new accelerations."""
+    a0, a2, a3, a6, a7 = nm[0], nm[2], nm[3], nm[6], nm[7]
+    uv, vv, av = vehicle.uv, vehicle.vv, vehicle.av
+    for i in range(uv.size):
+        s = ws.pv[i]
+        for w in range(force.size):
+            s -= ws.qv[i, w] * force[w]
+        acc = a0 * (s - uv[i]) - a2 * vv[i] - a3 * av[i]
+        vv[i] += a6 * av[i] + a7 * acc
+        av[i] = acc
+        uv[i] = s
+        check += acc
+    return check
+
+
+# --- 5. observe ----------------------------------------------------------------------
+
+@numba.njit(cache=True)
+def observe(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws, na):
+    """Stage 5: the step's wheel and contact histories, the trackbed springs' envelopes
+    and events, the sleeper ends' and pads' histories and envelopes, the observed rows'
+    envelopes; then the springs the observation finds back in their usual state, with
+    no correction left, leave the Newton system."""
+    if c3.on:
+        finish_outputs(wheels.force, c3.theta, c3.out, out.contact[step])
+    _wheel_outputs(step, track, vehicle, wheels, out, ws)
+    hist = step % ctl.decimation == 0
+    row = step // ctl.decimation
+    enveloped = step >= ctl.env_start
+    _trackbed(step, track, ctl, sup, nl, out, ws)
+    _sleeper_ends(step, ctl, out, ws, hist, row, enveloped)
+    _pads_observed(track, sup, out, hist, row, enveloped)
+    for m in range(na):
+        j = ws.act[m]
+        if ws.contact_j[j] == (nl.kl[j] > 0.0) and abs(nl.r[j]) <= ctl.tol_force:
+            nl.r[j] = 0.0
+            nl.active[j] = False
+
+
+@numba.njit(cache=True)
+def _wheel_outputs(step, track, vehicle, wheels, out, ws):
+    """Contact force, wheel displacement and rail deflection under each wheel."""
+    for w in range(wheels.force.size):
+        out.force[step, w] = wheels.force[w]
+        zw = 0.0
+        for j in range(vehicle.uv.size):
+            zw += vehicle.bc[w, j] * vehicle.uv[j]
+        out.wheel_z[step, w] = zw
+        zr = 0.0
+        for k in range(4):
+            d = ws.dofs[w, k]
+            if d >= 0:
+                zr += ws.herm[w, k] * track.u[d]
+        out.rail_z[step, w] = zr
+
+
+@numba.njit(cache=True)
+def _trackbed(step, track, ctl, sup, nl, out, ws):
+    """Each trackbed spring's compression and force: its envelopes, its share of its
+    sleeper end's compression, force and damper power (ws.e_*), and for a nonlinear
+    one its contact state, lift-offs and closures."""
+    for e in range(ws.e_z.size):
+        ws.e_z[e] = 0.0
+        ws.e_zd[e] = 0.0
+        ws.e_zdd[e] = 0.0
+        ws.e_f[e] = 0.0
+        ws.e_pw[e] = 0.0
+    for i_s in range(sup.k.size):
+        z = _row(sup.idx, sup.coef, i_s, track.u)
+        zd = _row(sup.idx, sup.coef, i_s, track.v)
+        zdd = _row(sup.idx, sup.coef, i_s, track.a)
+        j = sup.nl[i_s]
+        if j < 0:
+            f = sup.k[i_s] * z + sup.c[i_s] * zd
+            fd = sup.c[i_s] * zd
+        else:
+            f, fd = _nonlinear_force(step, i_s, j, z, zd, sup, nl, out, ws)
+        if step >= ctl.env_start:
+            out.env_sup[SUP_MAX_Z, i_s] = max(out.env_sup[SUP_MAX_Z, i_s], z)
+            out.env_sup[SUP_MIN_Z, i_s] = min(out.env_sup[SUP_MIN_Z, i_s], z)
+            out.env_sup[SUP_MAX_F, i_s] = max(out.env_sup[SUP_MAX_F, i_s], f)
+            out.env_sup[SUP_MIN_F, i_s] = min(out.env_sup[SUP_MIN_F, i_s], f)
+        e = sup.end[i_s]
+        ws.e_z[e] += sup.weight[i_s] * z
+        ws.e_zd[e] += sup.weight[i_s] * zd
+        ws.e_zdd[e] += sup.weight[i_s] * zdd
+        ws.e_f[e] += f
+        ws.e_pw[e] += fd * zd
+
+
+@numba.njit(cache=True)
+def _nonlinear_force(step, i_s, j, z, zd, sup, nl, out, ws):
+    """Force [N] of support i_s, nonlinear spring j, at compression z [m] and rate zd
+    [m/s], and its damper's part; counts its lift-offs and closures. Returns (f, fd)."""
+    f = nl.kl[j] * z + nl.cl[j] * zd + nl.r[j]
+    touching = z > nl.g_eff[j] and sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd > 0.0
+    fd = sup.c[i_s] * zd if touching else 0.0
+    if step > 0 and touching != ws.contact_j[j]:
+        if touching:
+            out.events[j, EV_CLOSURES] += 1
+            if out.events[j, EV_FIRST_CLOSURE] < 0:
+                out.events[j, EV_FIRST_CLOSURE] = step
+        else:
+            out.events[j, EV_LIFT_OFFS] += 1
+    ws.contact_j[j] = touching
+    return f, fd
+
+
+@numba.njit(cache=True)
+def _sleeper_ends(step, ctl, out, ws, hist, row, enveloped):
+    """The sleeper ends' envelopes (the dissipated energy by the trapezoidal rule on the
+    damper power) and, every ctl.decimation steps, their histories."""
+    env = out.env_end
+    for e in range(ws.e_z.size):
+        z = ws.e_z[e]
+        zd = ws.e_zd[e]
+        f = ws.e_f[e]
+        if enveloped:
+            env[END_MAX_Z, e] = max(env[END_MAX_Z, e], z)
+            env[END_MAX_ZD, e] = max(env[END_MAX_ZD, e], abs(zd))
+            env[END_MAX_ZDD, e] = max(env[END_MAX_ZDD, e], abs(ws.e_zdd[e]))
+            env[END_MAX_F, e] = max(env[END_MAX_F, e], f)
+            env[END_MAX_ENERGY, e] = max(env[END_MAX_ENERGY, e], f * z)
+            env[END_MAX_POWER, e] = max(env[END_MAX_POWER, e], f * zd)
+            if step > ctl.env_start:
+                env[END_DISSIPATED, e] += 0.5 * ctl.dt * (ws.e_pw[e] + ws.ez_prev[e])
+        ws.ez_prev[e] = ws.e_pw[e]
+        if hist:
+            out.end_z[row, e] = z
+            out.end_f[row, e] = f
+
+
+@numba.njit(cache=True)
+def _pads_observed(track, sup, out, hist, row, enveloped):
+    """The rail pads' forces (envelope and history) and the observed rows' envelopes."""
+    u, v = track.u, track.v
+    for e in range(sup.pad_k.size):
+        f = sup.pad_k[e] * _row(sup.pad_idx, sup.pad_coef, e, u) + sup.pad_c[e] * _row(sup.pad_idx, sup.pad_coef, e, v)
+        if enveloped:
+            out.env_pad[PAD_MAX_F, e] = max(out.env_pad[PAD_MAX_F, e], f)
+        if hist:
+            out.pad_f[row, e] = f
+    for e in range(sup.obs_idx.shape[0]):
+        if enveloped:
+            z = _row(sup.obs_idx, sup.obs_coef, e, u)
+            out.env_obs[OBS_MAX, e] = max(out.env_obs[OBS_MAX, e], z)
+            out.env_obs[OBS_MIN, e] = min(out.env_obs[OBS_MIN, e], z)
