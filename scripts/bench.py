@@ -177,6 +177,7 @@ def contact_time(problem, steps: int = 20000) -> float:
     import numba
 
     from vtirun.solver.contact3d import profile, step_contact
+    from vtirun.solver.structures import by_reference
 
     fac = banded.factorize(problem.newmark.effective(problem.track.mass, problem.track.damping,
                                                      problem.track.stiffness))
@@ -194,7 +195,8 @@ def contact_time(problem, steps: int = 20000) -> float:
     phi_v = np.ascontiguousarray(problem.track.shear_parameter)
 
     @numba.njit
-    def loop(n, dx, x0, nodes_x, c3, force, uv, vv, u, phi_v):
+    def loop(n, dx, x0, nodes_x, c3_arrays, force, uv, vv, u, phi_v):
+        c3 = by_reference(c3_arrays)
         x = x0.copy()
         for i in range(n):
             for w in range(x.size):

@@ -46,7 +46,7 @@ from vtirun.solver.contact_outputs import (  # noqa: F401  (FIELDS, N_OUT, OUTPU
     OUT_ROLLING_RADIUS, OUT_SEMI_AXIS_A, OUT_SEMI_AXIS_B, OUT_SPIN, OUT_SPIN_MOMENT, OUT_WHEELSET_Y,
     OUT_WHEELSET_YAW, OUT_Y_RAIL, OUT_Y_WHEEL, OUTPUT_UNITS, OUTPUTS)
 from vtirun.solver.shapes import element_at, weights
-from vtirun.solver.structures import Profile
+from vtirun.solver.structures import Profile, by_reference, compiled, inlined
 
 
 @numba.njit(cache=True)
@@ -68,11 +68,19 @@ def split_two_point(force, k1, k2, offset):
 
 
 @numba.njit(cache=True)
+def explicit_loads(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
+    """:func:`step_contact` for a caller in Python: c3 the
+    :class:`~vtirun.solver.structures.Profile` (a namedtuple), the same arguments else."""
+    step_contact(by_reference(c3), wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed)
+
+
+@compiled
 def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
     """Contact geometry and explicit contact loads of every wheelset for one step.
 
     c3: the :class:`~vtirun.solver.structures.Profile` arrays (table, parameters, and
-    what this writes); wheel_x (n_w,) wheel positions [m]; force (n_w,) the last
+    what this writes) by reference (:func:`~vtirun.solver.structures.by_reference`;
+    from Python, call :func:`explicit_loads`); wheel_x (n_w,) wheel positions [m]; force (n_w,) the last
     vertical contact forces [N]; uv, vv (n_v,) the vehicle's displacement and
     velocity; u (ndof,) the track displacement, in the numbering of c3.rail_dof;
     nodes_x (n_nodes,) [m]; phi_vert (2, n_el) the rail elements' shear parameters in
@@ -87,11 +95,12 @@ def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
     force is split over the two points by that parallel law, and both normal forces
     push sideways; the creep forces act at the first point only.
     """
-    for i in range(c3.fv.size):
-        c3.fv[i] = 0.0
-    for i in range(c3.exi.size):
-        c3.exi[i] = -1
-        c3.exv[i] = 0.0
+    fv, exi, exv = c3.fv, c3.exi, c3.exv
+    for i in range(fv.size):
+        fv[i] = 0.0
+    for i in range(exi.size):
+        exi[i] = -1
+        exv[i] = 0.0
     for k in range(c3.ws_dofs.shape[0]):
         if not _wheelset(c3, k, wheel_x[2 * k], force, uv, vv, u, nodes_x, phi_vert, speed):
             c3.status[0] = 1 + k
@@ -99,11 +108,12 @@ def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
     c3.status[0] = 0
 
 
-@numba.njit(cache=True)
+@inlined
 def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed):
     """Both wheels of wheelset k at x [m]; their explicit loads on it into c3.fv.
     False when a wheel finds no rail under it."""
-    dz, dy, dr, dpsi = c3.ws_dofs[k, 0], c3.ws_dofs[k, 1], c3.ws_dofs[k, 2], c3.ws_dofs[k, 3]
+    ws_dofs = c3.ws_dofs
+    dz, dy, dr, dpsi = ws_dofs[k, 0], ws_dofs[k, 1], ws_dofs[k, 2], ws_dofs[k, 3]
     yw = uv[dy]
     phi = uv[dr]
     psi = uv[dpsi]
@@ -122,14 +132,15 @@ def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed):
         fz_sum += fz
         mz += dmz
         mx += dmx
-    c3.fv[dy] += fy_sum
-    c3.fv[dz] += fz_sum
-    c3.fv[dr] += mx
-    c3.fv[dpsi] += mz
+    fv = c3.fv
+    fv[dy] += fy_sum
+    fv[dz] += fz_sum
+    fv[dr] += mx
+    fv[dpsi] += mz
     return True
 
 
-@numba.njit(cache=True)
+@inlined
 def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, speed):
     """Wheel w on rail ``side`` of a wheelset with lateral displacement yw [m], roll phi
     [rad], yaw psi [rad] and rates yd, psid: its lookup, normal contact and creep forces,
@@ -140,21 +151,22 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, 
     # side is read at the wheelset's position relative to its own rail
     e = element_at(nodes_x, x)
     h = weights(nodes_x, c3.phi_lat, side, e, x)
+    rail_dof, look, fi = c3.rail_dof, c3.look, c3.fi
     yr = 0.0
     for q in range(2):
-        dof_y = c3.rail_dof[side, e + q, Y]
-        dof_t = c3.rail_dof[side, e + q, THETA]
+        dof_y = rail_dof[side, e + q, Y]
+        dof_t = rail_dof[side, e + q, THETA]
         if dof_y >= 0:
             yr += h[2 * q] * u[dof_y]
         if dof_t >= 0:
             yr += h[2 * q + 1] * u[dof_t]
-    if lookup_track(c3.packed, c3.x_tab, c3.y_start, c3.y_step, c3.r0, x, yw - yr, phi, c3.look) != 0:
+    if lookup_track(c3.packed, c3.x_tab, c3.y_start, c3.y_step, c3.r0, x, yw - yr, phi, look) != 0:
         return False, 0.0, 0.0, 0.0, 0.0
     th, c, sn = _normal(c3, w, side, s, phi)
     f1, n2, sn2 = _second_point(c3, w, side, s, phi, force[w])
-    r = c3.look[c3.fi[F_RADIUS], side]
+    r = look[fi[F_RADIUS], side]
     n_force = f1 / c if f1 > 0.0 else 0.0
-    y_c = c3.look[c3.fi[F_Y_RAIL], side] + yr - yw  # contact point from the wheelset centre [m]
+    y_c = look[fi[F_Y_RAIL], side] + yr - yw  # contact point from the wheelset centre [m]
     g1, g2, w3, fxi, feta, mphi = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed)
     # on the wheel, track frame; the creep forces act at the first point only
     fy = -s * (n_force * sn + n2 * sn2) + feta * c
@@ -165,8 +177,8 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, 
     out = c3.out
     out[w, OUT_NORMAL_FORCE] = n_force
     out[w, OUT_CONTACT_ANGLE] = th
-    out[w, OUT_Y_RAIL] = c3.look[c3.fi[F_Y_RAIL], side]
-    out[w, OUT_Y_WHEEL] = c3.look[c3.fi[F_Y_WHEEL], side]
+    out[w, OUT_Y_RAIL] = look[fi[F_Y_RAIL], side]
+    out[w, OUT_Y_WHEEL] = look[fi[F_Y_WHEEL], side]
     out[w, OUT_ROLLING_RADIUS] = r
     out[w, OUT_LONGITUDINAL_FORCE] = fxi
     out[w, OUT_LATERAL_FORCE] = fy
@@ -177,13 +189,13 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, 
     out[w, OUT_WHEELSET_Y] = yw
     out[w, OUT_WHEELSET_YAW] = psi
     out[w, OUT_GAP] = c3.irr[w]
-    out[w, OUT_SEMI_AXIS_A] = c3.look[c3.fi[F_CA], side]  # semi-axis constants: finish_outputs scales them
-    out[w, OUT_SEMI_AXIS_B] = c3.look[c3.fi[F_CB], side]
+    out[w, OUT_SEMI_AXIS_A] = look[fi[F_CA], side]  # semi-axis constants: finish_outputs scales them
+    out[w, OUT_SEMI_AXIS_B] = look[fi[F_CB], side]
     out[w, OUT_SPIN_MOMENT] = mphi
     return True, fy, fz, dmz, dmx
 
 
-@numba.njit(cache=True)
+@compiled
 def _normal(c3, w, side, s, phi):
     """The normal contact of wheel w from the lookup in c3.look: the contact plane's lean
     theta [rad] in the track frame (with its cosine and sine) into c3.theta, the vertical
@@ -208,7 +220,7 @@ def _normal(c3, w, side, s, phi):
     return th, c, sn
 
 
-@numba.njit(cache=True)
+@inlined
 def _second_point(c3, w, side, s, phi, force):
     """The last vertical force ``force`` [N] of wheel w split over its contact points:
     the first point's vertical share [N], and the second point's normal force [N] and
@@ -224,7 +236,7 @@ def _second_point(c3, w, side, s, phi, force):
     return f1, n2, sn2
 
 
-@numba.njit(cache=True)
+@inlined
 def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed):
     """Creepages (Eq. 5.37-5.39 in SI; one frame for both wheels, see contact.creep) and
     the creep forces of one contact: (longitudinal, lateral creepage [-], spin [1/m],
@@ -244,27 +256,28 @@ def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed):
     return g1, g2, w3, fxi, feta, mphi
 
 
-@numba.njit(cache=True)
+@inlined
 def _rail_loads(c3, w, side, e, h, fy, fz, x, nodes_x, phi_vert):
     """The reactions -fy, -fz [N] of wheel w on its rail at x [m] as nodal loads into
     c3.exi, c3.exv (8 per wheel): lateral on the DOFs y, theta of element e with the
     lateral shape-function weights h, vertical on z, phi with the vertical ones."""
+    exi, exv, rail_dof = c3.exi, c3.exv, c3.rail_dof
     base = 8 * w
     for q in range(2):
-        c3.exi[base + 2 * q] = c3.rail_dof[side, e + q, Y]
-        c3.exv[base + 2 * q] = -fy * h[2 * q]
-        c3.exi[base + 2 * q + 1] = c3.rail_dof[side, e + q, THETA]
-        c3.exv[base + 2 * q + 1] = -fy * h[2 * q + 1]
+        exi[base + 2 * q] = rail_dof[side, e + q, Y]
+        exv[base + 2 * q] = -fy * h[2 * q]
+        exi[base + 2 * q + 1] = rail_dof[side, e + q, THETA]
+        exv[base + 2 * q + 1] = -fy * h[2 * q + 1]
     e = element_at(nodes_x, x)
     h = weights(nodes_x, phi_vert, side, e, x)
     for q in range(2):
-        c3.exi[base + 4 + 2 * q] = c3.rail_dof[side, e + q, Z]
-        c3.exv[base + 4 + 2 * q] = -fz * h[2 * q]
-        c3.exi[base + 4 + 2 * q + 1] = c3.rail_dof[side, e + q, PHI]
-        c3.exv[base + 4 + 2 * q + 1] = -fz * h[2 * q + 1]
+        exi[base + 4 + 2 * q] = rail_dof[side, e + q, Z]
+        exv[base + 4 + 2 * q] = -fz * h[2 * q]
+        exi[base + 4 + 2 * q + 1] = rail_dof[side, e + q, PHI]
+        exv[base + 4 + 2 * q + 1] = -fz * h[2 * q + 1]
 
 
-@numba.njit(cache=True)
+@compiled
 def finish_outputs(force, theta, out, row):
     """The step's normal force N = F / cos(theta) [N], Hertz semi-axes [m] and peak
     pressure p0 = 3N / (2 pi a b) [Pa] into out (n_w, N_OUT), then out into ``row``

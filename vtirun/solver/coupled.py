@@ -12,7 +12,6 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from vtirun.model.track import PHI, Z, TrackModel
-from vtirun.model.vehicle import VehicleModel
 from vtirun.linalg import banded
 from vtirun.solver import contact3d, kernel, rows, static, structures, supports
 from vtirun.solver.newmark import Newmark
@@ -189,8 +188,8 @@ def lateral_start_load(p: Problem, s0: static.StaticState) -> np.ndarray:
     tr, vm = p.track, p.vehicle
     c3 = contact3d.profile(p.contact3d, tr, vm, np.asarray)  # in the model's DOF numbering
     x = p.start_x + vm.wheel_x
-    contact3d.step_contact(c3, np.ascontiguousarray(x), s0.force.copy(), s0.vehicle, np.zeros(vm.n_dof), s0.track,
-                           tr.nodes_x, np.ascontiguousarray(tr.shear_parameter), float(p.speed))
+    contact3d.explicit_loads(c3, np.ascontiguousarray(x), s0.force.copy(), s0.vehicle, np.zeros(vm.n_dof), s0.track,
+                             tr.nodes_x, np.ascontiguousarray(tr.shear_parameter), float(p.speed))
     f = np.zeros(tr.ndof)
     keep = c3.exi >= 0
     np.add.at(f, c3.exi[keep], c3.exv[keep])

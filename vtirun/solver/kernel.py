@@ -32,7 +32,10 @@ one compiled function each, in this file in that order:
 A stage that finds the run failed writes out.status = (code, wheel, step), see
 :mod:`vtirun.solver.rows`, and the loop returns. What the loop reads and writes is
 in the named structures of :mod:`vtirun.solver.structures`; all DOF numbers are in
-the permuted (banded) numbering, -1 marking a constrained DOF.
+the permuted (banded) numbering, -1 marking a constrained DOF. The stages and the
+helpers that call others are ``inlined`` into :func:`run`, the other helpers
+``compiled`` on their own (see :mod:`vtirun.solver.structures`): one compile of the
+loop, as when it was a single function.
 """
 
 from __future__ import annotations
@@ -47,6 +50,7 @@ from vtirun.solver.rows import (  # noqa: F401  (OK, CONTACT_LOST, NON_FINITE: p
     EV_CLOSURES, EV_FIRST_CLOSURE, EV_LIFT_OFFS, NON_FINITE, OBS_MAX, OBS_MIN, OK, PAD_MAX_F, ST_CODE, ST_STEP,
     ST_WHEEL, SUP_MAX_F, SUP_MAX_Z, SUP_MIN_F, SUP_MIN_Z)
 from vtirun.solver.shapes import element_at, weights
+from vtirun.solver.structures import by_reference, compiled, inlined
 
 
 @numba.njit(cache=True)
@@ -59,6 +63,14 @@ def run(track, vehicle, wheels, ctl, sup, nl, c3, out, ws, step_start, step_stop
     springs' corrections and the outputs are updated; on a failure out.status holds
     (code, wheel, step) and the loop returns.
     """
+    # the stages get the structures by reference, one pointer each (see structures.by_reference)
+    _steps(by_reference(track), by_reference(vehicle), by_reference(wheels), by_reference(ctl), by_reference(sup),
+           by_reference(nl), by_reference(c3), by_reference(out), by_reference(ws), step_start, step_stop)
+
+
+@inlined
+def _steps(track, vehicle, wheels, ctl, sup, nl, c3, out, ws, step_start, step_stop):
+    """The loop of :func:`run`: the five stages of each step."""
     _begin(vehicle, nl, ws)
     for step in range(step_start, step_stop):
         if not predict(step, track, vehicle, wheels, ctl, c3, out, ws):
@@ -72,7 +84,7 @@ def run(track, vehicle, wheels, ctl, sup, nl, c3, out, ws, step_start, step_stop
         observe(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws, na)
 
 
-@numba.njit(cache=True)
+@inlined
 def _begin(vehicle, nl, ws):
     """What each call derives afresh: the vehicle's response qv (n_v, n_w) to unit
     contact forces and its compliance hv (n_w, n_w) at the wheels; no element under
@@ -80,15 +92,32 @@ def _begin(vehicle, nl, ws):
     nonlinear spring touched, read from its correction (nonzero: out of its usual state)."""
     qv = vehicle.kv_inv @ vehicle.bc.T
     hv = vehicle.bc @ qv
-    ws.qv[:, :] = qv
-    ws.hv[:, :] = hv
-    for w in range(ws.elem.size):
-        ws.elem[w] = -1
-    for j in range(nl.sup.size):
-        ws.contact_j[j] = nl.kl[j] > 0.0 if nl.r[j] == 0.0 else nl.kl[j] == 0.0
+    _copy_2d(qv, ws.qv)
+    _copy_2d(hv, ws.hv)
+    elem, contact_j, kl, r = ws.elem, ws.contact_j, nl.kl, nl.r
+    for w in range(elem.size):
+        elem[w] = -1
+    for j in range(contact_j.size):
+        contact_j[j] = kl[j] > 0.0 if r[j] == 0.0 else kl[j] == 0.0
 
 
-@numba.njit(cache=True)
+@compiled
+def _copy(a, out):
+    """out[:] = a, for two arrays of one shape (a loop compiles in a fraction of the
+    time numba's broadcasting assignment takes, with its shape check)."""
+    for i in range(a.size):
+        out[i] = a[i]
+
+
+@compiled
+def _copy_2d(a, out):
+    """out[:, :] = a, as :func:`_copy`."""
+    for i in range(a.shape[0]):
+        for j in range(a.shape[1]):
+            out[i, j] = a[i, j]
+
+
+@inlined
 def _fail(status, code, who, step):
     """out.status = (code, wheel or wheelset or -1, step)."""
     status[ST_CODE] = code
@@ -96,7 +125,7 @@ def _fail(status, code, who, step):
     status[ST_STEP] = step
 
 
-@numba.njit(cache=True)
+@compiled
 def _row(idx, coef, i, x):
     """Observed combination sum_k coef[i, k] x[idx[i, k]] of state x; -1 indices skipped."""
     s = 0.0
@@ -109,7 +138,7 @@ def _row(idx, coef, i, x):
 
 # --- 1. predict ----------------------------------------------------------------------
 
-@numba.njit(cache=True)
+@inlined
 def predict(step, track, vehicle, wheels, ctl, c3, out, ws):
     """Stage 1, the known part of the step. In a 3-D run first the contact geometry and
     its explicit loads from the last state (the staggered part of the scheme, see
@@ -118,10 +147,10 @@ def predict(step, track, vehicle, wheels, ctl, c3, out, ws):
     Step 0 starts from the given state. False (out.status) when a wheelset finds no rail."""
     if c3.on:
         t = step * ctl.dt
-        for w in range(wheels.x0.size):
-            c3.x[w] = wheels.x0[w] + wheels.speed * t
-        step_contact(c3, c3.x, wheels.force, vehicle.uv, vehicle.vv, track.u, track.nodes_x, track.shear_phi,
-                     wheels.speed)
+        x, x0, speed = c3.x, wheels.x0, wheels.speed
+        for w in range(x0.size):
+            x[w] = x0[w] + speed * t
+        step_contact(c3, x, wheels.force, vehicle.uv, vehicle.vv, track.u, track.nodes_x, track.shear_phi, speed)
         if c3.status[0] != 0:
             _fail(out.status, CONTACT_LOST, c3.status[0] - 1, step)
             return False
@@ -129,91 +158,102 @@ def predict(step, track, vehicle, wheels, ctl, c3, out, ws):
         _track_history(track, ctl.nm, c3, ws)
         _vehicle_history(vehicle, ctl.nm, c3, ws)
     else:
-        ws.p[:] = track.u
-        ws.pv[:] = vehicle.uv
+        _copy(track.u, ws.p)
+        _copy(vehicle.uv, ws.pv)
     return True
 
 
-@numba.njit(cache=True)
+@inlined
 def _track_history(track, nm, c3, ws):
     """ws.p = Kbar^-1 (M w1 + C w2 + the explicit contact loads on the rails)."""
     a0, a1, a2, a3, a4, a5 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
-    u, v, a = track.u, track.v, track.a
+    u, v, a, w1, w2, rhs = track.u, track.v, track.a, ws.w1, ws.w2, ws.rhs
     for i in range(u.size):
-        ws.w1[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
-        ws.w2[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
-    _history_force(track.m_data, track.c_data, track.mc_ind, track.mc_ptr, ws.w1, ws.w2, ws.rhs)
+        w1[i] = a0 * u[i] + a2 * v[i] + a3 * a[i]
+        w2[i] = a1 * u[i] + a4 * v[i] + a5 * a[i]
+    _history_force(track.m_data, track.c_data, track.mc_ind, track.mc_ptr, w1, w2, rhs)
     if c3.on:
-        for i in range(c3.exi.size):
-            if c3.exi[i] >= 0:
-                ws.rhs[c3.exi[i]] += c3.exv[i]
-    band_solve(track.ut, track.urow, track.inv_diag, track.bw, ws.rhs, ws.p)
+        exi, exv = c3.exi, c3.exv
+        for i in range(exi.size):
+            if exi[i] >= 0:
+                rhs[exi[i]] += exv[i]
+    band_solve(track.ut, track.urow, track.inv_diag, track.bw, rhs, ws.p)
 
 
-@numba.njit(cache=True)
+@compiled
 def _history_force(m_data, c_data, indices, indptr, w1, w2, out):
-    """out = M w1 + C w2, with M and C stored on one CSR pattern."""
+    """out = M w1 + C w2, with M and C stored on one CSR pattern.
+
+    The column index is read as unsigned: it is never negative, and an unsigned
+    index spares the inner loop numba's negative-index wraparound (about a third
+    of this loop's time; the same products and sums in the same order)."""
     for i in range(out.size):
         s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
-            j = indices[k]
+            j = np.uint64(indices[k])
             s += m_data[k] * w1[j] + c_data[k] * w2[j]
         out[i] = s
 
 
-@numba.njit(cache=True)
+@compiled
 def _vehicle_history(vehicle, nm, c3, ws):
     """ws.pv = Kv_eff^-1 (fv + the explicit contact loads + Mv (history) + Cv (history))."""
     a0, a1, a2, a3, a4, a5 = nm[0], nm[1], nm[2], nm[3], nm[4], nm[5]
     uv, vv, av, mv, cv = vehicle.uv, vehicle.vv, vehicle.av, vehicle.mv, vehicle.cv
+    fv, fv3, on, kv_inv, rv, pv = vehicle.fv, c3.fv, c3.on, vehicle.kv_inv, ws.rv, ws.pv
     nv = uv.size
     for i in range(nv):
-        s = vehicle.fv[i] + (c3.fv[i] if c3.on else 0.0)
+        s = fv[i] + (fv3[i] if on else 0.0)
         for j in range(nv):
             s += mv[i, j] * (a0 * uv[j] + a2 * vv[j] + a3 * av[j])
             s += cv[i, j] * (a1 * uv[j] + a4 * vv[j] + a5 * av[j])
-        ws.rv[i] = s
+        rv[i] = s
     for i in range(nv):
         s = 0.0
         for j in range(nv):
-            s += vehicle.kv_inv[i, j] * ws.rv[j]
-        ws.pv[i] = s
+            s += kv_inv[i, j] * rv[j]
+        pv[i] = s
 
 
 # --- 2. locate the wheels ------------------------------------------------------------
 
-@numba.njit(cache=True)
+@inlined
 def locate_wheels(step, track, wheels, ctl, ws):
     """Stage 2: the element under each wheel and the shape-function weights ws.herm
     (n_w, 4) of the rail deflection at the wheel (:mod:`vtirun.solver.shapes`); when a
     wheel enters a new element, its DOFs ws.dofs and their compliance columns ws.cols."""
     t = step * ctl.dt
-    for w in range(wheels.x0.size):
-        x = wheels.x0[w] + wheels.speed * t
-        e = ws.elem[w]
-        if e < 0 or x < track.nodes_x[e] or x >= track.nodes_x[e + 1]:
-            e = _enter_element(track, ws, w, wheels.rail[w], e, element_at(track.nodes_x, x))
-        h0, h1, h2, h3 = weights(track.nodes_x, track.shear_phi, wheels.rail[w], e, x)
-        ws.herm[w, 0] = h0
-        ws.herm[w, 1] = h1
-        ws.herm[w, 2] = h2
-        ws.herm[w, 3] = h3
+    x0, speed, rail, elem, herm = wheels.x0, wheels.speed, wheels.rail, ws.elem, ws.herm
+    nodes_x, shear_phi = track.nodes_x, track.shear_phi
+    for w in range(x0.size):
+        x = x0[w] + speed * t
+        e = elem[w]
+        if e < 0 or x < nodes_x[e] or x >= nodes_x[e + 1]:
+            e = _enter_element(track, ws, w, rail[w], e, element_at(nodes_x, x))
+        h0, h1, h2, h3 = weights(nodes_x, shear_phi, rail[w], e, x)
+        herm[w, 0] = h0
+        herm[w, 1] = h1
+        herm[w, 2] = h2
+        herm[w, 3] = h3
 
 
-@numba.njit(cache=True)
+@inlined
 def _enter_element(track, ws, w, r, e, e_new):
     """Wheel w on rail r moves from element e (-1: none) into e_new: the compliance
     columns of the DOFs z, phi of both its nodes (those of the first node are the last
     element's second when it comes from the element before) and its DOFs. Returns e_new."""
+    first = 0
     if e >= 0 and e_new == e + 1:
-        ws.cols[w, 0] = ws.cols[w, 2]
-        ws.cols[w, 1] = ws.cols[w, 3]
-        ws.span[w, 0] = ws.span[w, 2]
-        ws.span[w, 1] = ws.span[w, 3]
-        _fill_columns(track, ws, w, 2, r, e_new + 1)
-    else:
-        _fill_columns(track, ws, w, 0, r, e_new)
-        _fill_columns(track, ws, w, 2, r, e_new + 1)
+        cols, span = ws.cols, ws.span
+        _copy(cols[w, 2], cols[w, 0])
+        _copy(cols[w, 3], cols[w, 1])
+        for s in range(2):
+            span[w, 0, s] = span[w, 2, s]
+            span[w, 1, s] = span[w, 3, s]
+        first = 2
+    for k in range(first, 4):
+        node = e_new + k // 2
+        _fill_column(track, ws, w, k, track.rail_dof_z[r, node] if k % 2 == 0 else track.rail_dof_phi[r, node])
     ws.elem[w] = e_new
     ws.dofs[w, 0] = track.rail_dof_z[r, e_new]
     ws.dofs[w, 1] = track.rail_dof_phi[r, e_new]
@@ -222,42 +262,39 @@ def _enter_element(track, ws, w, r, e, e_new):
     return e_new
 
 
-@numba.njit(cache=True)
-def _fill_columns(track, ws, w, slot0, r, node):
-    """Compliance columns of the z and slope DOFs of ``node`` of rail r into
-    ws.cols[w, slot0:slot0+2].
+@compiled
+def _fill_column(track, ws, w, k, d):
+    """The compliance column Kbar^-1 e_d of DOF d (-1: constrained, a zero column) into
+    ws.cols[w, k].
 
     ws.span[w, k] = (lo, hi) bounds the entries above 1e-17 of the column's peak:
     the effective stiffness is dominated by M/(beta dt^2), so its inverse decays
     fast away from the loaded DOF and the state update only needs that window.
     """
     cols, span, unit = ws.cols, ws.span, ws.unit
-    n = unit.size
-    for k in range(slot0, slot0 + 2):
-        d = track.rail_dof_z[r, node] if k == slot0 else track.rail_dof_phi[r, node]
-        if d < 0:
-            cols[w, k, :] = 0.0
-            span[w, k, 0] = 0
-            span[w, k, 1] = 0
-            continue
-        unit[d] = 1.0
-        band_solve(track.ut, track.urow, track.inv_diag, track.bw, unit, cols[w, k])
-        unit[d] = 0.0
-        c = cols[w, k]
-        small = 1e-17 * abs(c[d])
-        lo = 0
-        while abs(c[lo]) <= small:  # scanning from the ends keeps every entry above the threshold
-            lo += 1
-        hi = n
-        while abs(c[hi - 1]) <= small:
-            hi -= 1
-        span[w, k, 0] = lo
-        span[w, k, 1] = hi
+    if d < 0:
+        cols[w, k, :] = 0.0
+        span[w, k, 0] = 0
+        span[w, k, 1] = 0
+        return
+    unit[d] = 1.0
+    band_solve(track.ut, track.urow, track.inv_diag, track.bw, unit, cols[w, k])
+    unit[d] = 0.0
+    c = cols[w, k]
+    small = 1e-17 * abs(c[d])
+    lo = 0
+    while abs(c[lo]) <= small:  # scanning from the ends keeps every entry above the threshold
+        lo += 1
+    hi = unit.size
+    while abs(c[hi - 1]) <= small:
+        hi -= 1
+    span[w, k, 0] = lo
+    span[w, k, 1] = hi
 
 
 # --- 3. contact Newton ---------------------------------------------------------------
 
-@numba.njit(cache=True)
+@inlined
 def contact_newton(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws):
     """Stage 3: the contact forces wheels.force and the nonlinear springs' corrections
     nl.r of the step. The reduced problem (delta = delta0 - H F + B r) is solved by
@@ -268,26 +305,22 @@ def contact_newton(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws):
     on a failure (out.status): a non-finite approach or a force over the limit."""
     if not _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
         return -1
-    nw = wheels.force.size
-    na = 0
-    if step > 0:
-        for j in range(nl.sup.size):
-            if nl.active[j]:
-                ws.act[na] = j
-                na += 1
-    given = wheels.given_force.shape[0] > 0  # an applied load, not a wheel: no contact problem
+    force, given_force = wheels.force, wheels.given_force
+    nw = force.size
+    na = _active_set(step, nl, ws)
+    given = given_force.shape[0] > 0  # an applied load, not a wheel: no contact problem
     if given:
         for w in range(nw):
-            wheels.force[w] = wheels.given_force[step, w]
+            force[w] = given_force[step, w]
     kh = c3.kh if c3.on else wheels.k_hertz
     it = 0
     sweeps = 0
     stuck = False
     while True:
-        it_sweep = _newton(ctl, sup, nl, c3, wheels.force, kh, given, ws, na)
+        it_sweep = _newton(ctl, sup, nl, c3, force, kh, given, ws, na)
         it += it_sweep
         stuck = stuck or it_sweep == ctl.max_iter
-        _trial_compressions(wheels.force, nl, ws, na)
+        _trial_compressions(force, nl, ws, na)
         if step == 0:
             break
         na, joined = _join(ctl.nm, sup, nl, ws, na)
@@ -298,13 +331,27 @@ def contact_newton(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws):
     if given:
         out.iterations[step] = 0
     for w in range(nw):
-        if not wheels.force[w] <= ctl.force_limit:  # also true for NaN
+        if not force[w] <= ctl.force_limit:  # also true for NaN
             _fail(out.status, NON_FINITE, w, step)
             return -1
     return na
 
 
-@numba.njit(cache=True)
+@compiled
+def _active_set(step, nl, ws):
+    """The nonlinear springs out of their usual state at the last step into ws.act (none
+    at step 0); returns how many."""
+    na = 0
+    if step > 0:
+        active, act = nl.active, ws.act
+        for j in range(active.size):
+            if active[j]:
+                act[na] = j
+                na += 1
+    return na
+
+
+@inlined
 def _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
     """The contact problem reduced to the wheels and the nonlinear springs: the approach
     ws.delta0 (n_w,) [m] of each wheel without the unknown forces, the coupled
@@ -313,7 +360,8 @@ def _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
     At step 0 the start state is in equilibrium: H = 0. False (out.status) when an
     approach is not finite (a NaN gap would read as lost contact)."""
     nw = wheels.force.size
-    dofs, herm, p, bc = ws.dofs, ws.herm, ws.p, vehicle.bc
+    dofs, herm, p, pv, bc, delta0 = ws.dofs, ws.herm, ws.p, ws.pv, vehicle.bc, ws.delta0
+    irregularity, on, irr = wheels.irregularity, c3.on, c3.irr
     for w in range(nw):
         zr = 0.0
         for k in range(4):
@@ -321,32 +369,35 @@ def _reduced_system(step, track, vehicle, wheels, sup, nl, c3, out, ws):
             if d >= 0:
                 zr += herm[w, k] * p[d]
         zw = 0.0
-        for j in range(vehicle.uv.size):
-            zw += bc[w, j] * ws.pv[j]
-        ws.delta0[w] = zw - zr - wheels.irregularity[step, w] - (c3.irr[w] if c3.on else 0.0)
-        if not np.isfinite(ws.delta0[w]):
+        for j in range(pv.size):
+            zw += bc[w, j] * pv[j]
+        delta0[w] = zw - zr - irregularity[step, w] - (irr[w] if on else 0.0)
+        if not np.isfinite(delta0[w]):
             _fail(out.status, NON_FINITE, w, step)
             return False
     _compliance(nl, ws)
-    for j in range(nl.sup.size):
-        i_s = nl.sup[j]
-        ws.z0[j] = _row(sup.idx, sup.coef, i_s, p)
-        ws.zo[j] = _row(sup.idx, sup.coef, i_s, track.u)
-        ws.vo[j] = _row(sup.idx, sup.coef, i_s, track.v)
-        ws.ao[j] = _row(sup.idx, sup.coef, i_s, track.a)
+    nl_sup, idx, coef, u, v, a = nl.sup, sup.idx, sup.coef, track.u, track.v, track.a
+    z0, zo, vo, ao = ws.z0, ws.zo, ws.vo, ws.ao
+    for j in range(nl_sup.size):
+        i_s = nl_sup[j]
+        z0[j] = _row(idx, coef, i_s, p)
+        zo[j] = _row(idx, coef, i_s, u)
+        vo[j] = _row(idx, coef, i_s, v)
+        ao[j] = _row(idx, coef, i_s, a)
     if step == 0:
+        ht = ws.ht
         for w in range(nw):
             for q in range(nw):
-                ws.ht[w, q] = 0.0  # the initial state is already in equilibrium
+                ht[w, q] = 0.0  # the initial state is already in equilibrium
     return True
 
 
-@numba.njit(cache=True)
+@compiled
 def _compliance(nl, ws):
     """ws.ht[w, q]: rail deflection at wheel w per unit force of wheel q plus the
     vehicle's ws.hv; ws.bw_j[w, j]: at wheel w per unit upward force of spring j [m/N]."""
-    dofs, herm, cols = ws.dofs, ws.herm, ws.cols
-    nw = dofs.shape[0]
+    dofs, herm, cols, ht, hv, bw_j, nl_cols = ws.dofs, ws.herm, ws.cols, ws.ht, ws.hv, ws.bw_j, nl.cols
+    nw, nj = dofs.shape[0], nl_cols.shape[0]
     for w in range(nw):
         for q in range(nw):
             s = 0.0
@@ -357,61 +408,64 @@ def _compliance(nl, ws):
                     for l in range(4):
                         g += cols[q, l, d] * herm[q, l]
                     s += herm[w, k] * g
-            ws.ht[w, q] = s + ws.hv[w, q]
-        for j in range(nl.sup.size):
+            ht[w, q] = s + hv[w, q]
+        for j in range(nj):
             s = 0.0
             for k in range(4):
                 d = dofs[w, k]
                 if d >= 0:
-                    s += herm[w, k] * nl.cols[j, d]
-            ws.bw_j[w, j] = s
+                    s += herm[w, k] * nl_cols[j, d]
+            bw_j[w, j] = s
 
 
-@numba.njit(cache=True)
+@inlined
 def _newton(ctl, sup, nl, c3, force, kh, given, ws, na):
     """Newton on the wheel forces and the na springs in ws.act until every residual is
     within ctl.tol_force or ctl.max_iter iterations; returns the iterations."""
     nw = force.size
+    r, act, res, jac = nl.r, ws.act, ws.res, ws.jac
+    max_iter, tol_force, nm = ctl.max_iter, ctl.tol_force, ctl.nm
     it_sweep = 0
-    while it_sweep < ctl.max_iter:
+    while it_sweep < max_iter:
         worst = _wheel_rows(force, kh, given, c3, nl, ws, na)
-        worst = _spring_rows(force, ctl.nm, sup, nl, ws, na, worst)
-        if worst <= ctl.tol_force:
+        worst = _spring_rows(force, nm, sup, nl, ws, na, worst)
+        if worst <= tol_force:
             break
         n = nw + na
-        _solve_small(ws.jac[:n, :n], ws.res[:n])
+        _solve_small(jac[:n, :n], res[:n])
         for w in range(nw):
-            force[w] = max(force[w] - ws.res[w], 0.0)
+            force[w] = max(force[w] - res[w], 0.0)
         for m in range(na):
-            nl.r[ws.act[m]] -= ws.res[nw + m]
+            r[act[m]] -= res[nw + m]
         it_sweep += 1
     return it_sweep
 
 
-@numba.njit(cache=True)
+@compiled
 def _wheel_rows(force, kh, given, c3, nl, ws, na):
     """The wheels' rows of the residual ws.res and the Jacobian ws.jac: F - (delta / K_H)^1.5
     (plus the second point's spring in a two-point contact), or F - given for an applied
     load. Returns the largest |residual|."""
     nw = force.size
     delta0, ht, bw_j, act, res, jac = ws.delta0, ws.ht, ws.bw_j, ws.act, ws.res, ws.jac
+    r, on, kh2, irr2 = nl.r, c3.on, c3.kh2, c3.irr2
     worst = 0.0
     for w in range(nw):
         d = delta0[w]
         for q in range(nw):
             d -= ht[w, q] * force[q]
         for m in range(na):
-            d += bw_j[w, act[m]] * nl.r[act[m]]
+            d += bw_j[w, act[m]] * r[act[m]]
         if given:
             g = force[w]
             dg = 0.0
         elif d > 0.0:
             g = (d / kh[w]) ** 1.5
             dg = 1.5 * np.sqrt(d) / kh[w] ** 1.5
-            if c3.on and c3.kh2[w] > 0.0 and d > c3.irr2[w]:
-                d2 = d - c3.irr2[w]  # the second point (nose and wing rail together)
-                g += (d2 / c3.kh2[w]) ** 1.5
-                dg += 1.5 * np.sqrt(d2) / c3.kh2[w] ** 1.5
+            if on and kh2[w] > 0.0 and d > irr2[w]:
+                d2 = d - irr2[w]  # the second point (nose and wing rail together)
+                g += (d2 / kh2[w]) ** 1.5
+                dg += 1.5 * np.sqrt(d2) / kh2[w] ** 1.5
         else:
             g = 0.0
             dg = 0.0
@@ -425,41 +479,42 @@ def _wheel_rows(force, kh, given, c3, nl, ws, na):
     return worst
 
 
-@numba.njit(cache=True)
+@compiled
 def _spring_rows(force, nm, sup, nl, ws, na, worst):
     """The active springs' rows of ws.res and ws.jac: r_j - (true force - P0 - linear
     part) at the compression the forces give (see :mod:`vtirun.solver.supports`).
     Returns the largest |residual|, ``worst`` included."""
     a1, a4, a5 = nm[1], nm[4], nm[5]
     nw = force.size
-    bw_j, act, res, jac = ws.bw_j, ws.act, ws.res, ws.jac
+    bw_j, act, res, jac, z0, zo, vo, ao = ws.bw_j, ws.act, ws.res, ws.jac, ws.z0, ws.zo, ws.vo, ws.ao
+    g, r, nl_sup, g_eff, p0, kl, cl, k, c = nl.g, nl.r, nl.sup, nl.g_eff, nl.p0, nl.kl, nl.cl, sup.k, sup.c
     for m in range(na):
         j = act[m]
-        z = ws.z0[j]
+        z = z0[j]
         for w in range(nw):
             z += bw_j[w, j] * force[w]
         for mm in range(na):
-            z -= nl.g[j, act[mm]] * nl.r[act[mm]]
-        zd = a1 * (z - ws.zo[j]) - a4 * ws.vo[j] - a5 * ws.ao[j]
-        i_s = nl.sup[j]
-        ftot = sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd
-        if z > nl.g_eff[j] and ftot > 0.0:
-            phi = ftot - nl.p0[j] - nl.kl[j] * z - nl.cl[j] * zd
-            kap = sup.k[i_s] - nl.kl[j] + a1 * (sup.c[i_s] - nl.cl[j])
+            z -= g[j, act[mm]] * r[act[mm]]
+        zd = a1 * (z - zo[j]) - a4 * vo[j] - a5 * ao[j]
+        i_s = nl_sup[j]
+        ftot = k[i_s] * (z - g_eff[j]) + c[i_s] * zd
+        if z > g_eff[j] and ftot > 0.0:
+            phi = ftot - p0[j] - kl[j] * z - cl[j] * zd
+            kap = k[i_s] - kl[j] + a1 * (c[i_s] - cl[j])
         else:
-            phi = -nl.p0[j] - nl.kl[j] * z - nl.cl[j] * zd
-            kap = -(nl.kl[j] + a1 * nl.cl[j])
-        res[nw + m] = nl.r[j] - phi
+            phi = -p0[j] - kl[j] * z - cl[j] * zd
+            kap = -(kl[j] + a1 * cl[j])
+        res[nw + m] = r[j] - phi
         worst = max(worst, abs(res[nw + m]))
         for w in range(nw):
             jac[nw + m, w] = -kap * bw_j[w, j]
         for mm in range(na):
-            jac[nw + m, nw + mm] = kap * nl.g[j, act[mm]]
+            jac[nw + m, nw + mm] = kap * g[j, act[mm]]
         jac[nw + m, nw + m] += 1.0
     return worst
 
 
-@numba.njit(cache=True)
+@compiled
 def _solve_small(a, b):
     """Solve a x = b for a small dense system in place (x overwrites b, a is destroyed);
     Gaussian elimination with partial pivoting, so the Newton loop allocates nothing."""
@@ -485,35 +540,38 @@ def _solve_small(a, b):
         b[c] = s / a[c, c]
 
 
-@numba.njit(cache=True)
+@compiled
 def _trial_compressions(force, nl, ws, na):
     """ws.zs: the compression [m] of every nonlinear spring with these forces."""
-    for j in range(nl.sup.size):
-        z = ws.z0[j]
+    z0, bw_j, act, zs, g, r = ws.z0, ws.bw_j, ws.act, ws.zs, nl.g, nl.r
+    for j in range(z0.size):
+        z = z0[j]
         for w in range(force.size):
-            z += ws.bw_j[w, j] * force[w]
+            z += bw_j[w, j] * force[w]
         for m in range(na):
-            z -= nl.g[j, ws.act[m]] * nl.r[ws.act[m]]
-        ws.zs[j] = z
+            z -= g[j, act[m]] * r[act[m]]
+        zs[j] = z
 
 
-@numba.njit(cache=True)
+@compiled
 def _join(nm, sup, nl, ws, na):
     """The springs outside the active set whose trial state is not their usual one join
     it. Returns (the new size of the active set, how many joined)."""
     a1, a4, a5 = nm[1], nm[4], nm[5]
+    zs, zo, vo, ao, act = ws.zs, ws.zo, ws.vo, ws.ao, ws.act
+    active, nl_sup, g_eff, kl, k, c = nl.active, nl.sup, nl.g_eff, nl.kl, sup.k, sup.c
     joined = 0
-    for j in range(nl.sup.size):
-        if nl.active[j]:
+    for j in range(active.size):
+        if active[j]:
             continue
-        z = ws.zs[j]
-        zd = a1 * (z - ws.zo[j]) - a4 * ws.vo[j] - a5 * ws.ao[j]
-        i_s = nl.sup[j]
-        ftot = sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd
-        touching = z > nl.g_eff[j] and ftot > 0.0
-        if touching != (nl.kl[j] > 0.0):
-            nl.active[j] = True
-            ws.act[na] = j
+        z = zs[j]
+        zd = a1 * (z - zo[j]) - a4 * vo[j] - a5 * ao[j]
+        i_s = nl_sup[j]
+        ftot = k[i_s] * (z - g_eff[j]) + c[i_s] * zd
+        touching = z > g_eff[j] and ftot > 0.0
+        if touching != (kl[j] > 0.0):
+            active[j] = True
+            act[na] = j
             na += 1
             joined += 1
     return na, joined
@@ -521,7 +579,7 @@ def _join(nm, sup, nl, ws, na):
 
 # --- 4. advance ----------------------------------------------------------------------
 
-@numba.njit(cache=True)
+@inlined
 def advance(step, track, vehicle, wheels, ctl, nl, out, ws, na):
     """Stage 4: the new track state u = p + sum_w F_w G_w - sum_j r_j Kbar^-1 t_j, the
     vehicle's uv = pv - qv F, and their velocities and accelerations (Newmark). Step 0
@@ -537,29 +595,30 @@ def advance(step, track, vehicle, wheels, ctl, nl, out, ws, na):
     return True
 
 
-@numba.njit(cache=True)
+@compiled
 def _new_displacement(force, nl, ws, na):
     """ws.u_new = p + the wheels' forces on their compliance columns - the active
     springs' corrections on theirs (each over the span of its column)."""
-    u_new, cols, span = ws.u_new, ws.cols, ws.span
+    u_new, p, cols, span, herm, act = ws.u_new, ws.p, ws.cols, ws.span, ws.herm, ws.act
+    r, nl_span, nl_cols = nl.r, nl.span, nl.cols
     for i in range(u_new.size):
-        u_new[i] = ws.p[i]
+        u_new[i] = p[i]
     for w in range(force.size):
         if force[w] != 0.0:
             for k in range(4):
-                f = force[w] * ws.herm[w, k]
+                f = force[w] * herm[w, k]
                 if f != 0.0:
                     for i in range(span[w, k, 0], span[w, k, 1]):
                         u_new[i] += f * cols[w, k, i]
     for m in range(na):
-        j = ws.act[m]
-        f = nl.r[j]
+        j = act[m]
+        f = r[j]
         if f != 0.0:
-            for i in range(nl.span[j, 0], nl.span[j, 1]):
-                u_new[i] -= f * nl.cols[j, i]
+            for i in range(nl_span[j, 0], nl_span[j, 1]):
+                u_new[i] -= f * nl_cols[j, i]
 
 
-@numba.njit(cache=True)
+@compiled
 def _track_update(track, nm, ws):
     """Newmark update of the track to ws.u_new; returns the sum of the new accelerations."""
     a0, a2, a3, a6, a7 = nm[0], nm[2], nm[3], nm[6], nm[7]
@@ -574,16 +633,16 @@ def _track_update(track, nm, ws):
     return check
 
 
-@numba.njit(cache=True)
+@compiled
 def _vehicle_update(vehicle, force, nm, ws, check):
     """Newmark update of the vehicle to pv - qv F; returns ``check`` plus the sum of
     the new accelerations."""
     a0, a2, a3, a6, a7 = nm[0], nm[2], nm[3], nm[6], nm[7]
-    uv, vv, av = vehicle.uv, vehicle.vv, vehicle.av
+    uv, vv, av, pv, qv = vehicle.uv, vehicle.vv, vehicle.av, ws.pv, ws.qv
     for i in range(uv.size):
-        s = ws.pv[i]
+        s = pv[i]
         for w in range(force.size):
-            s -= ws.qv[i, w] * force[w]
+            s -= qv[i, w] * force[w]
         acc = a0 * (s - uv[i]) - a2 * vv[i] - a3 * av[i]
         vv[i] += a6 * av[i] + a7 * acc
         av[i] = acc
@@ -594,7 +653,7 @@ def _vehicle_update(vehicle, force, nm, ws, check):
 
 # --- 5. observe ----------------------------------------------------------------------
 
-@numba.njit(cache=True)
+@inlined
 def observe(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws, na):
     """Stage 5: the step's wheel and contact histories, the trackbed springs' envelopes
     and events, the sleeper ends' and pads' histories and envelopes, the observed rows'
@@ -609,118 +668,130 @@ def observe(step, track, vehicle, wheels, ctl, sup, nl, c3, out, ws, na):
     _trackbed(step, track, ctl, sup, nl, out, ws)
     _sleeper_ends(step, ctl, out, ws, hist, row, enveloped)
     _pads_observed(track, sup, out, hist, row, enveloped)
+    act, contact_j, kl, r, active, tol_force = ws.act, ws.contact_j, nl.kl, nl.r, nl.active, ctl.tol_force
     for m in range(na):
-        j = ws.act[m]
-        if ws.contact_j[j] == (nl.kl[j] > 0.0) and abs(nl.r[j]) <= ctl.tol_force:
-            nl.r[j] = 0.0
-            nl.active[j] = False
+        j = act[m]
+        if contact_j[j] == (kl[j] > 0.0) and abs(r[j]) <= tol_force:
+            r[j] = 0.0
+            active[j] = False
 
 
-@numba.njit(cache=True)
+@compiled
 def _wheel_outputs(step, track, vehicle, wheels, out, ws):
     """Contact force, wheel displacement and rail deflection under each wheel."""
-    for w in range(wheels.force.size):
-        out.force[step, w] = wheels.force[w]
+    force, bc, uv, dofs, herm, u = wheels.force, vehicle.bc, vehicle.uv, ws.dofs, ws.herm, track.u
+    out_force, wheel_z, rail_z = out.force, out.wheel_z, out.rail_z
+    for w in range(force.size):
+        out_force[step, w] = force[w]
         zw = 0.0
-        for j in range(vehicle.uv.size):
-            zw += vehicle.bc[w, j] * vehicle.uv[j]
-        out.wheel_z[step, w] = zw
+        for j in range(uv.size):
+            zw += bc[w, j] * uv[j]
+        wheel_z[step, w] = zw
         zr = 0.0
         for k in range(4):
-            d = ws.dofs[w, k]
+            d = dofs[w, k]
             if d >= 0:
-                zr += ws.herm[w, k] * track.u[d]
-        out.rail_z[step, w] = zr
+                zr += herm[w, k] * u[d]
+        rail_z[step, w] = zr
 
 
-@numba.njit(cache=True)
+@inlined
 def _trackbed(step, track, ctl, sup, nl, out, ws):
     """Each trackbed spring's compression and force: its envelopes, its share of its
     sleeper end's compression, force and damper power (ws.e_*), and for a nonlinear
     one its contact state, lift-offs and closures."""
-    for e in range(ws.e_z.size):
-        ws.e_z[e] = 0.0
-        ws.e_zd[e] = 0.0
-        ws.e_zdd[e] = 0.0
-        ws.e_f[e] = 0.0
-        ws.e_pw[e] = 0.0
-    for i_s in range(sup.k.size):
-        z = _row(sup.idx, sup.coef, i_s, track.u)
-        zd = _row(sup.idx, sup.coef, i_s, track.v)
-        zdd = _row(sup.idx, sup.coef, i_s, track.a)
-        j = sup.nl[i_s]
+    e_z, e_zd, e_zdd, e_f, e_pw = ws.e_z, ws.e_zd, ws.e_zdd, ws.e_f, ws.e_pw
+    for e in range(e_z.size):
+        e_z[e] = 0.0
+        e_zd[e] = 0.0
+        e_zdd[e] = 0.0
+        e_f[e] = 0.0
+        e_pw[e] = 0.0
+    idx, coef, k, c, end, weight, sup_nl = sup.idx, sup.coef, sup.k, sup.c, sup.end, sup.weight, sup.nl
+    u, v, a, env, contact_j, events = track.u, track.v, track.a, out.env_sup, ws.contact_j, out.events
+    kl, cl, r, g_eff = nl.kl, nl.cl, nl.r, nl.g_eff
+    enveloped = step >= ctl.env_start
+    for i_s in range(k.size):
+        z = _row(idx, coef, i_s, u)
+        zd = _row(idx, coef, i_s, v)
+        zdd = _row(idx, coef, i_s, a)
+        j = sup_nl[i_s]
         if j < 0:
-            f = sup.k[i_s] * z + sup.c[i_s] * zd
-            fd = sup.c[i_s] * zd
+            f = k[i_s] * z + c[i_s] * zd
+            fd = c[i_s] * zd
         else:
-            f, fd = _nonlinear_force(step, i_s, j, z, zd, sup, nl, out, ws)
-        if step >= ctl.env_start:
-            out.env_sup[SUP_MAX_Z, i_s] = max(out.env_sup[SUP_MAX_Z, i_s], z)
-            out.env_sup[SUP_MIN_Z, i_s] = min(out.env_sup[SUP_MIN_Z, i_s], z)
-            out.env_sup[SUP_MAX_F, i_s] = max(out.env_sup[SUP_MAX_F, i_s], f)
-            out.env_sup[SUP_MIN_F, i_s] = min(out.env_sup[SUP_MIN_F, i_s], f)
-        e = sup.end[i_s]
-        ws.e_z[e] += sup.weight[i_s] * z
-        ws.e_zd[e] += sup.weight[i_s] * zd
-        ws.e_zdd[e] += sup.weight[i_s] * zdd
-        ws.e_f[e] += f
-        ws.e_pw[e] += fd * zd
+            f = kl[j] * z + cl[j] * zd + r[j]
+            touching = z > g_eff[j] and k[i_s] * (z - g_eff[j]) + c[i_s] * zd > 0.0
+            fd = c[i_s] * zd if touching else 0.0
+            if step > 0 and touching != contact_j[j]:
+                _count_event(events, j, touching, step)
+            contact_j[j] = touching
+        if enveloped:
+            env[SUP_MAX_Z, i_s] = max(env[SUP_MAX_Z, i_s], z)
+            env[SUP_MIN_Z, i_s] = min(env[SUP_MIN_Z, i_s], z)
+            env[SUP_MAX_F, i_s] = max(env[SUP_MAX_F, i_s], f)
+            env[SUP_MIN_F, i_s] = min(env[SUP_MIN_F, i_s], f)
+        e = end[i_s]
+        e_z[e] += weight[i_s] * z
+        e_zd[e] += weight[i_s] * zd
+        e_zdd[e] += weight[i_s] * zdd
+        e_f[e] += f
+        e_pw[e] += fd * zd
 
 
-@numba.njit(cache=True)
-def _nonlinear_force(step, i_s, j, z, zd, sup, nl, out, ws):
-    """Force [N] of support i_s, nonlinear spring j, at compression z [m] and rate zd
-    [m/s], and its damper's part; counts its lift-offs and closures. Returns (f, fd)."""
-    f = nl.kl[j] * z + nl.cl[j] * zd + nl.r[j]
-    touching = z > nl.g_eff[j] and sup.k[i_s] * (z - nl.g_eff[j]) + sup.c[i_s] * zd > 0.0
-    fd = sup.c[i_s] * zd if touching else 0.0
-    if step > 0 and touching != ws.contact_j[j]:
-        if touching:
-            out.events[j, EV_CLOSURES] += 1
-            if out.events[j, EV_FIRST_CLOSURE] < 0:
-                out.events[j, EV_FIRST_CLOSURE] = step
-        else:
-            out.events[j, EV_LIFT_OFFS] += 1
-    ws.contact_j[j] = touching
-    return f, fd
+@compiled
+def _count_event(events, j, touching, step):
+    """Nonlinear spring j changed state at ``step``: a closure (the first one's step
+    kept) when it touches now, else a lift-off."""
+    if touching:
+        events[j, EV_CLOSURES] += 1
+        if events[j, EV_FIRST_CLOSURE] < 0:
+            events[j, EV_FIRST_CLOSURE] = step
+    else:
+        events[j, EV_LIFT_OFFS] += 1
 
 
-@numba.njit(cache=True)
+@compiled
 def _sleeper_ends(step, ctl, out, ws, hist, row, enveloped):
     """The sleeper ends' envelopes (the dissipated energy by the trapezoidal rule on the
     damper power) and, every ctl.decimation steps, their histories."""
-    env = out.env_end
-    for e in range(ws.e_z.size):
-        z = ws.e_z[e]
-        zd = ws.e_zd[e]
-        f = ws.e_f[e]
+    env, end_z, end_f = out.env_end, out.end_z, out.end_f
+    e_z, e_zd, e_zdd, e_f, e_pw, ez_prev = ws.e_z, ws.e_zd, ws.e_zdd, ws.e_f, ws.e_pw, ws.ez_prev
+    integrate, dt = step > ctl.env_start, ctl.dt
+    for e in range(e_z.size):
+        z = e_z[e]
+        zd = e_zd[e]
+        f = e_f[e]
         if enveloped:
             env[END_MAX_Z, e] = max(env[END_MAX_Z, e], z)
             env[END_MAX_ZD, e] = max(env[END_MAX_ZD, e], abs(zd))
-            env[END_MAX_ZDD, e] = max(env[END_MAX_ZDD, e], abs(ws.e_zdd[e]))
+            env[END_MAX_ZDD, e] = max(env[END_MAX_ZDD, e], abs(e_zdd[e]))
             env[END_MAX_F, e] = max(env[END_MAX_F, e], f)
             env[END_MAX_ENERGY, e] = max(env[END_MAX_ENERGY, e], f * z)
             env[END_MAX_POWER, e] = max(env[END_MAX_POWER, e], f * zd)
-            if step > ctl.env_start:
-                env[END_DISSIPATED, e] += 0.5 * ctl.dt * (ws.e_pw[e] + ws.ez_prev[e])
-        ws.ez_prev[e] = ws.e_pw[e]
+            if integrate:
+                env[END_DISSIPATED, e] += 0.5 * dt * (e_pw[e] + ez_prev[e])
+        ez_prev[e] = e_pw[e]
         if hist:
-            out.end_z[row, e] = z
-            out.end_f[row, e] = f
+            end_z[row, e] = z
+            end_f[row, e] = f
 
 
-@numba.njit(cache=True)
+@inlined
 def _pads_observed(track, sup, out, hist, row, enveloped):
     """The rail pads' forces (envelope and history) and the observed rows' envelopes."""
     u, v = track.u, track.v
-    for e in range(sup.pad_k.size):
-        f = sup.pad_k[e] * _row(sup.pad_idx, sup.pad_coef, e, u) + sup.pad_c[e] * _row(sup.pad_idx, sup.pad_coef, e, v)
+    pad_idx, pad_coef, pad_k, pad_c = sup.pad_idx, sup.pad_coef, sup.pad_k, sup.pad_c
+    env_pad, pad_f = out.env_pad, out.pad_f
+    for e in range(pad_k.size):
+        f = pad_k[e] * _row(pad_idx, pad_coef, e, u) + pad_c[e] * _row(pad_idx, pad_coef, e, v)
         if enveloped:
-            out.env_pad[PAD_MAX_F, e] = max(out.env_pad[PAD_MAX_F, e], f)
+            env_pad[PAD_MAX_F, e] = max(env_pad[PAD_MAX_F, e], f)
         if hist:
-            out.pad_f[row, e] = f
-    for e in range(sup.obs_idx.shape[0]):
+            pad_f[row, e] = f
+    obs_idx, obs_coef, env_obs = sup.obs_idx, sup.obs_coef, out.env_obs
+    for e in range(obs_idx.shape[0]):
         if enveloped:
-            z = _row(sup.obs_idx, sup.obs_coef, e, u)
-            out.env_obs[OBS_MAX, e] = max(out.env_obs[OBS_MAX, e], z)
-            out.env_obs[OBS_MIN, e] = min(out.env_obs[OBS_MIN, e], z)
+            z = _row(obs_idx, obs_coef, e, u)
+            env_obs[OBS_MAX, e] = max(env_obs[OBS_MAX, e], z)
+            env_obs[OBS_MIN, e] = min(env_obs[OBS_MIN, e], z)

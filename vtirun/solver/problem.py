@@ -72,9 +72,10 @@ class Contact3D:
     """The profile contact of a 3-D run (see :mod:`vtirun.solver.contact3d`).
 
     packed (n_f, 2, n_x, n_y) track contact table at positions x_tab (n_x,) [m] on
-    the lateral grid y_start + j y_step [m]; nominal_radius r0 [m]; fields (12,) the
-    indices of contact3d.FIELDS in it; friction mu [-]; shear_modulus [Pa];
-    lookup(x, y_w, roll) -> (n_f, 2) for the static start.
+    the lateral grid y_start + j y_step [m]; nominal_radius r0 [m]; fields
+    (len(contact_outputs.FIELDS) = 16,) the row of packed of each of those fields;
+    friction mu [-]; shear_modulus [Pa]; lookup(x, y_w, roll) -> (n_f, 2) for the
+    static start.
     """
 
     packed: np.ndarray

@@ -7,11 +7,12 @@ parameters given. The vectorised NumPy form the model uses is
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
+from vtirun.solver.structures import compiled
 
-@numba.njit(cache=True)
+
+@compiled
 def element_at(nodes_x, x):
     """Index e of the rail element with nodes_x[e] <= x < nodes_x[e + 1], nodes_x
     (n_nodes,) [m] ascending; clamped to the first and the last element."""
@@ -19,7 +20,7 @@ def element_at(nodes_x, x):
     return min(max(e, 0), nodes_x.size - 2)
 
 
-@numba.njit(cache=True)
+@compiled
 def weights(nodes_x, phi, rail, e, x):
     """The four weights (N1, N2, N3, N4) of the deflection at x [m] in element e of
     rail ``rail``: w(x) = N1 w_e + N2 t_e + N3 w_e+1 + N4 t_e+1 with w the nodal

@@ -17,7 +17,12 @@ from __future__ import annotations
 import operator
 from collections import namedtuple
 
+import numba
 import numpy as np
+from numba.core import cgutils, types
+from numba.experimental import structref
+from numba.experimental.jitclass.base import imp_dtor
+from numba.extending import intrinsic
 
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "b1": np.dtype(np.bool_)}
 _SCALARS = {"f8": float, "i8": operator.index, "b1": bool}
@@ -239,3 +244,56 @@ def workspace(n_wheels: int, ndof: int, n_ends: int, n_vehicle: int, n_nonlinear
                 ht=np.zeros((nw, nw)), delta0=np.zeros(nw), jac=np.zeros((nw + nj, nw + nj)),
                 res=np.zeros(nw + nj), bw_j=np.zeros((nw, nj)), act=np.zeros(nj, np.int64),
                 contact_j=np.zeros(nj, np.bool_), **f)
+
+
+# --- in compiled code ------------------------------------------------------------------
+
+#: How the step loop's functions are compiled. numba compiles every jitted function
+#: separately and then again, to machine code, inside each caller it is linked into;
+#: so a function with callees of its own (a stage of the step, a helper that calls
+#: others) is ``inlined``: numba copies it into its one caller before compiling. A
+#: leaf called only from compiled code is ``compiled`` on its own, without the wrappers
+#: that would let Python call it. Both keep the cold compile of the loop near what one
+#: long function took; neither changes the arithmetic.
+inlined = numba.njit(cache=True, inline="always")
+compiled = numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+
+
+@structref.register
+class ByReference(types.StructRef):
+    """The numba type of a structure's fields held by reference (see :func:`by_reference`)."""
+
+    def preprocess_fields(self, fields):
+        return tuple((name, types.unliteral(t)) for name, t in fields)
+
+
+@intrinsic
+def by_reference(typingctx, tup):
+    """In compiled code: the fields of the structure ``tup`` (a namedtuple) in a new
+    struct held by reference, with the same attribute names. The arrays are the same
+    (shared, not copied). Why: numba passes a namedtuple by value, every field a
+    separate argument of every function it is given to; a struct of references is one
+    pointer, which keeps the stage functions' signatures, and their compile time, small."""
+    if not isinstance(tup, types.BaseNamedTuple):
+        return None
+    inst_type = ByReference(list(zip(tup.fields, tup.types)))
+
+    def codegen(context, builder, signature, args):
+        [value] = args
+        model = context.data_model_manager[inst_type.get_data_type()]
+        alloc_type = model.get_value_type()
+        meminfo = context.nrt.meminfo_alloc_dtor(
+            builder, context.get_constant(types.uintp, context.get_abi_sizeof(alloc_type)),
+            imp_dtor(context, builder.module, inst_type))
+        data_pointer = builder.bitcast(context.nrt.meminfo_data(builder, meminfo), alloc_type.as_pointer())
+        builder.store(cgutils.get_null_value(alloc_type), data_pointer)
+        data = cgutils.create_struct_proxy(inst_type.get_data_type())(context, builder, ref=data_pointer)
+        for i, (name, ty) in enumerate(zip(tup.fields, tup.types)):
+            field = builder.extract_value(value, i)
+            context.nrt.incref(builder, ty, field)
+            setattr(data, name, field)
+        inst = context.make_helper(builder, inst_type)
+        inst.meminfo = meminfo
+        return inst._getvalue()
+
+    return inst_type(tup), codegen
