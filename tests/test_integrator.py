@@ -128,3 +128,21 @@ def test_compiled_step_matches_reference_implementation(case):
     assert ref.max() > 1.2 * ref[0].max()  # the joint was felt
     if "lift-off" in case:
         assert np.any(ref == 0.0)
+
+
+def test_kernel_structures_are_checked_against_their_declaration():
+    """The kernel's arguments are built by keyword and checked against one declaration
+    per structure: a wrong dtype, a wrong number of dimensions or a missing field is an
+    error in Python, before anything is compiled; the unused ones are empty."""
+    from vtirun.solver import structures as st
+
+    ctl = dict(dt=1e-5, nm=np.zeros(8), tol_force=1.0, max_iter=5, decimation=1, env_start=0, force_limit=np.inf)
+    assert st.make(st.Control, **ctl).max_iter == 5
+    with pytest.raises(TypeError, match="Control.nm must be a float64 array"):
+        st.make(st.Control, **{**ctl, "nm": np.zeros(8, np.float32)})
+    with pytest.raises(TypeError, match="Control.nm must be a float64 array of 1 dimensions"):
+        st.make(st.Control, **{**ctl, "nm": np.zeros((2, 4))})
+    with pytest.raises(TypeError, match=r"missing fields \['dt'\]"):
+        st.make(st.Control, **{k: v for k, v in ctl.items() if k != "dt"})
+    c3 = st.empty(st.Profile)
+    assert not c3.on and c3.packed.shape == (0, 0, 0, 0) and c3.fi.dtype == np.int64

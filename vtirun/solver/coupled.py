@@ -29,9 +29,10 @@ class Solution:
 
     time (n_t,) [s] and wheel arrays (n_t, n_w) at every step; sleeper-end and
     pad arrays (n_h, 2 n_s) every ``decimation`` steps (time_hist (n_h,));
-    envelopes per sleeper end (2 n_s,): max displacement [m], max |velocity|
-    [m/s], max |acceleration| [m/s^2], max ballast force [N], max ballast energy
-    F_b*z_b [J], dissipated trackbed damper energy [J]; pad_force_max (2 n_s,) [N].
+    envelope: per sleeper end (2 n_s,), by the names of rows.ENVELOPES: max
+    displacement [m], max |velocity| [m/s], max |acceleration| [m/s^2], max ballast
+    force [N], max ballast energy F_b*z_b [J], dissipated trackbed damper energy [J],
+    max ballast power F_b*dz_b/dt [W]; pad_force_max (2 n_s,) [N].
     support_envelope: per trackbed spring (n_sup,) max/min compression [m] and
     max/min dynamic force [N]; support_events (n_j, 3) per nonlinear spring: lift-offs,
     gap closures, first closing step (-1: never); bearer_envelope (2, n_o): max and
