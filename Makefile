@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test bench clean
+.PHONY: demo test test-fast bench clean
 
 $(BIN)/python:
 	$(PYTHON) -m venv $(VENV)
@@ -18,7 +18,11 @@ demo: $(STAMP)
 	$(BIN)/vtirun summary demo_run.h5
 
 test: $(STAMP)
+	$(BIN)/ruff check vtirun tests scripts
 	$(BIN)/python -m pytest -q
+
+test-fast: $(STAMP)
+	$(BIN)/python -m pytest -q -x --ignore=tests/test_fuzz.py --ignore=tests/test_fuzz_simulate.py
 
 bench: $(STAMP)
 	$(BIN)/python scripts/bench.py

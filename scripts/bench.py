@@ -46,13 +46,14 @@ from __future__ import annotations
 import resource
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 
-from vtirun.config.schema import Scenario
 from vtirun.build import prepare
-from vtirun.post.solution import postprocess
+from vtirun.config.schema import Scenario
 from vtirun.linalg import banded
+from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 
 
@@ -153,8 +154,7 @@ def main() -> int:
     return 0
 
 
-def scenario_3d(distance: float = 40.0) -> tuple[Scenario, "Path"]:
-    from pathlib import Path
+def scenario_3d(distance: float = 40.0) -> tuple[Scenario, Path]:
 
     import yaml
 

@@ -7,18 +7,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
-
 from conftest import ROOT, SHARED_DATA
 from conftest import changed as _changed
-from vtirun.post.solution import postprocess
+from typer.testing import CliRunner
+
+from vtirun.build import prepare
 from vtirun.cli import app
 from vtirun.config.schema import Scenario
 from vtirun.contact.tables import equivalent_conicity, klingel_wavelength
 from vtirun.contact.track_table import FIELDS
-from vtirun.build import prepare
-from vtirun.solver import coupled
 from vtirun.post.run_tables import impact_table
+from vtirun.post.solution import postprocess
+from vtirun.solver import coupled
 
 PLAIN = {
     "name": "free wheelset on plain line",
@@ -89,8 +89,8 @@ def test_centred_wheelset_on_symmetric_track_stays_centred_and_loads_like_the_ve
 def test_static_start_spreads_the_rails_by_the_contact_loads():
     """The rails' static lateral load balances the lateral forces on the wheels (the
     track's share of the contact loads sums to minus the wheels' share)."""
-    from vtirun.model.track import Y
     from vtirun.linalg import banded
+    from vtirun.model.track import Y
 
     doc = _changed(PLAIN, **{"vehicle.wheelsets": [{"x": 0.0, "mass": 1500.0, "lateral_start": 0.004}],
                              "solver.distance": 0.1})

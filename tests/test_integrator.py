@@ -5,10 +5,10 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-
 from conftest import plain_line
-from vtirun.config.schema import Scenario
+
 from vtirun.build import prepare
+from vtirun.config.schema import Scenario
 from vtirun.linalg import banded
 from vtirun.solver.coupled import free_response, solve, static_state
 from vtirun.solver.newmark import Newmark

@@ -11,18 +11,18 @@ import warnings
 import numpy as np
 import pytest
 import yaml
+from conftest import ROOT, plain_line
 from typer.testing import CliRunner
 
-from conftest import ROOT, plain_line
 from vtirun.cli import app
 from vtirun.config.schema import Law, Scenario
 from vtirun.io import study
+from vtirun.post.run_tables import sleeper_table, wheel_table
 from vtirun.post.settlement_table import run_table, study_table
 from vtirun.runner import simulate
 from vtirun.settlement.laws import ValidityWarning
 from vtirun.settlement.rates import resolve
 from vtirun.solver.coupled import Diverged
-from vtirun.post.run_tables import sleeper_table, wheel_table
 
 runner = CliRunner()
 

@@ -11,16 +11,15 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from vtirun.model.track import PHI, Z, TrackModel
-from vtirun.linalg import banded
-from vtirun.solver import contact3d, kernel, rows, static, structures, supports
-from vtirun.solver.newmark import Newmark
-from vtirun.solver.contact_outputs import F_ANGLE, F_GAP, F_K_H
-from vtirun.solver.rows import ENVELOPES, SUPPORT_ENVELOPES  # noqa: F401  (part of this module's interface)
-from vtirun.solver.structures import (Control, Nonlinear, Outputs, Profile, Supports, Track, Vehicle, Wheels,
-                                      make)
-from vtirun.solver.problem import Contact3D, Problem  # noqa: F401  (part of this module's interface)
 from vtirun.errors import NumericalFailure
+from vtirun.linalg import banded
+from vtirun.model.track import PHI, TrackModel, Z
+from vtirun.solver import contact3d, kernel, rows, static, structures, supports
+from vtirun.solver.contact_outputs import F_ANGLE, F_GAP, F_K_H
+from vtirun.solver.newmark import Newmark
+from vtirun.solver.problem import Contact3D, Problem  # noqa: F401  (part of this module's interface)
+from vtirun.solver.rows import ENVELOPES, SUPPORT_ENVELOPES  # noqa: F401  (part of this module's interface)
+from vtirun.solver.structures import Control, Nonlinear, Outputs, Profile, Supports, Track, Vehicle, Wheels, make
 
 
 @dataclass(frozen=True)

@@ -46,9 +46,30 @@ import numpy as np
 from vtirun.linalg.banded import band_solve
 from vtirun.solver.contact3d import finish_outputs, step_contact
 from vtirun.solver.rows import (  # noqa: F401  (OK, CONTACT_LOST, NON_FINITE: part of this module's interface)
-    CONTACT_LOST, END_DISSIPATED, END_MAX_ENERGY, END_MAX_F, END_MAX_POWER, END_MAX_Z, END_MAX_ZD, END_MAX_ZDD,
-    EV_CLOSURES, EV_FIRST_CLOSURE, EV_LIFT_OFFS, NON_FINITE, OBS_MAX, OBS_MIN, OK, PAD_MAX_F, ST_CODE, ST_STEP,
-    ST_WHEEL, SUP_MAX_F, SUP_MAX_Z, SUP_MIN_F, SUP_MIN_Z)
+    CONTACT_LOST,
+    END_DISSIPATED,
+    END_MAX_ENERGY,
+    END_MAX_F,
+    END_MAX_POWER,
+    END_MAX_Z,
+    END_MAX_ZD,
+    END_MAX_ZDD,
+    EV_CLOSURES,
+    EV_FIRST_CLOSURE,
+    EV_LIFT_OFFS,
+    NON_FINITE,
+    OBS_MAX,
+    OBS_MIN,
+    OK,
+    PAD_MAX_F,
+    ST_CODE,
+    ST_STEP,
+    ST_WHEEL,
+    SUP_MAX_F,
+    SUP_MAX_Z,
+    SUP_MIN_F,
+    SUP_MIN_Z,
+)
 from vtirun.solver.shapes import element_at, weights
 from vtirun.solver.structures import by_reference, compiled, inlined
 

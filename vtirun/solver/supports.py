@@ -33,8 +33,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
-from vtirun.model.track import TrackModel
 from vtirun.linalg import banded
+from vtirun.model.track import TrackModel
 
 GRAVITY = 9.81
 
