@@ -64,13 +64,7 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     mover = sc.vehicle if sc.vehicle is not None else sc.load
     speed = mover.speed
     start = sc.vehicle.start if sc.vehicle is not None else sc.load.position
-    if sv.duration is not None:
-        n_steps = int(math.ceil(sv.duration / sv.time_step))
-    elif speed > 0:
-        n_steps = int(math.ceil(sv.distance / (speed * sv.time_step)))
-    else:
-        check.add(("solver", "distance"), "a stationary load needs a duration, not a distance")
-        check.raise_if_any()
+    n_steps = _steps(sv, speed, check)
     distance = speed * n_steps * sv.time_step
     start_key = ("vehicle", "start") if sc.vehicle is not None else ("load", "position")
     check_path(check, tm, start, vm.wheel_x, distance, start_key,
@@ -81,15 +75,7 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
         nmk = Newmark(sv.time_step, sv.gamma, sv.beta, sv.allow_conditionally_stable)
     except ValueError as exc:
         check.add(("solver", "beta"), str(exc))
-    if sc.vehicle is not None:
-        k_hertz, wheel_load = wheel_contact(sc, tm, base, vm, check)
-        applied = applied_static = None
-    else:
-        k_hertz, wheel_load = np.zeros(vm.n_wheels), np.full(vm.n_wheels, sc.load.static)
-        applied, applied_static = applied_forces(sc.load, vm.n_wheels), wheel_load
-        if sc.load.frequency > 0 and sv.time_step > 1 / (20 * sc.load.frequency):
-            check.add(("solver", "time_step"), f"{sv.time_step:.3g} s is too coarse for a {sc.load.frequency:g} Hz "
-                      f"load: at most {1 / (20 * sc.load.frequency):.3g} s (20 steps per period)")
+    k_hertz, wheel_load, applied, applied_static = _loads(sc, tm, base, vm, check)
     if sc.settlement is not None:
         if sc.load is not None and sc.load.static == 0:
             check.add(("settlement",), "settlement needs a load with a static part: the tonnage and the "
@@ -99,21 +85,7 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     check.raise_if_any()
     c3 = lateral0 = None
     if three_d:
-        from vtirun.build import profiles  # the profile machinery only for 3-D runs
-
-        x0 = start + float(np.min(vm.wheel_x))
-        c3, events = profiles.build(sc, base_dir, (x0, start + float(np.max(vm.wheel_x)) + distance),
-                                    sc.vehicle.wheel_radius, check)
-        irr = excitation.Irregularity(irr.components + tuple(events))
-        lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
-        for i, w in enumerate(sc.vehicle.wheelsets):
-            lo, hi = profiles.lateral_range(c3, start + w.x)
-            if not lo - 1e-9 <= w.lateral_start <= hi + 1e-9:
-                check.add(("vehicle", "wheelsets", i, "lateral_start"),
-                          f"{w.lateral_start * 1e3:g} mm is outside the range of the contact table at the wheelset's "
-                          f"start x = {start + w.x:.3f} m: {lo * 1e3:.2f} to {hi * 1e3:.2f} mm (the table spans "
-                          f"+-{sc.contact.lateral_range * 1e3:g} mm, contact.lateral_range)")
-        check.raise_if_any()
+        c3, irr, lateral0 = _profile_contact(sc, base_dir, start, distance, vm, irr, check)
     lead_in = 0.0 if sc.vehicle is None or speed <= 0 else lead_in_length(sv.lead_in, start, vm, irr, distance, check)
     check.raise_if_any()
     problem = RunProblem(
@@ -125,3 +97,50 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     if three_d and np.any(lateral0 != 0):
         check_lateral_start(sc, problem, check)
     return Prepared(problem, irr, wheel_load)
+
+
+def _steps(sv: schema.Solver, speed: float, check: Checker) -> int:
+    """Time steps of the run: its duration, or its distance at the speed."""
+    if sv.duration is not None:
+        return int(math.ceil(sv.duration / sv.time_step))
+    if speed > 0:
+        return int(math.ceil(sv.distance / (speed * sv.time_step)))
+    check.add(("solver", "distance"), "a stationary load needs a duration, not a distance")
+    check.raise_if_any()
+    raise AssertionError("unreachable")  # raise_if_any raised
+
+
+def _loads(sc: schema.Scenario, tm, base, vm, check: Checker):
+    """Hertz constants (n_w,), static wheel loads (n_w,) [N] and, for a prescribed load,
+    its forces t -> (n, n_w) and static part (n_w,) [N] (None for a vehicle)."""
+    sv = sc.solver
+    if sc.vehicle is not None:
+        k_hertz, wheel_load = wheel_contact(sc, tm, base, vm, check)
+        return k_hertz, wheel_load, None, None
+    wheel_load = np.full(vm.n_wheels, sc.load.static)
+    if sc.load.frequency > 0 and sv.time_step > 1 / (20 * sc.load.frequency):
+        check.add(("solver", "time_step"), f"{sv.time_step:.3g} s is too coarse for a {sc.load.frequency:g} Hz "
+                  f"load: at most {1 / (20 * sc.load.frequency):.3g} s (20 steps per period)")
+    return np.zeros(vm.n_wheels), wheel_load, applied_forces(sc.load, vm.n_wheels), wheel_load
+
+
+def _profile_contact(sc: schema.Scenario, base_dir: Path, start: float, distance: float, vm,
+                     irr: excitation.Irregularity, check: Checker):
+    """The 3-D contact arrays, the irregularity with the crossing's events and the
+    wheelsets' lateral start positions (n_ws,) [m], each checked against the table."""
+    from vtirun.build import profiles  # the profile machinery only for 3-D runs
+
+    x0 = start + float(np.min(vm.wheel_x))
+    c3, events = profiles.build(sc, base_dir, (x0, start + float(np.max(vm.wheel_x)) + distance),
+                                sc.vehicle.wheel_radius, check)
+    irr = excitation.Irregularity(irr.components + tuple(events))
+    lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
+    for i, w in enumerate(sc.vehicle.wheelsets):
+        lo, hi = profiles.lateral_range(c3, start + w.x)
+        if not lo - 1e-9 <= w.lateral_start <= hi + 1e-9:
+            check.add(("vehicle", "wheelsets", i, "lateral_start"),
+                      f"{w.lateral_start * 1e3:g} mm is outside the range of the contact table at the wheelset's "
+                      f"start x = {start + w.x:.3f} m: {lo * 1e3:.2f} to {hi * 1e3:.2f} mm (the table spans "
+                      f"+-{sc.contact.lateral_range * 1e3:g} mm, contact.lateral_range)")
+    check.raise_if_any()
+    return c3, irr, lateral0
