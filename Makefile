@@ -19,6 +19,7 @@ demo: $(STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check vtirun tests scripts
+	$(BIN)/mypy vtirun
 	$(BIN)/python -m pytest -q
 
 test-fast: $(STAMP)

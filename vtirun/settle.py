@@ -69,6 +69,7 @@ def check_span(p, key: str) -> None:
 def settle(sc: Scenario, prep: Prepared, text: str,
            progress: Callable[[float, float], None] | None = None) -> SettleResult:
     """Run the long-term loop of the scenario's settlement block (validated by prepare)."""
+    assert sc.settlement is not None
     block, lt = sc.settlement, sc.settlement.long_term
     driver = rates.resolve(block.laws[:1])[0]
     p0 = prep.problem
@@ -113,6 +114,7 @@ def settle(sc: Scenario, prep: Prepared, text: str,
                    "max_displacement": float(loaded["max_displacement"].max())}
         return increment, outputs
 
+    assert lt is not None  # the caller checks there is a long_term block
     settings = loop.LoopSettings(
         target_passes=tr_.passes(days=lt.target_days or 0.0, mgt=lt.target_mgt or 0.0),
         first_passes=tr_.passes(mgt=lt.first_block_mgt), max_increment=lt.max_increment, growth=lt.growth,

@@ -20,7 +20,7 @@ import functools
 import math
 import numbers
 import re
-from typing import TYPE_CHECKING, Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any, cast
 
 from pydantic import BeforeValidator, Field
 from pydantic_core import PydanticCustomError
@@ -156,12 +156,14 @@ def excerpt(value: Any, limit: int = 40) -> str:
 
 
 def _unit_tokens(unit: str) -> list[tuple[str, str]] | None:
-    tokens, pos = [], 0
+    tokens: list[tuple[str, str]] = []
+    pos = 0
     while pos < len(unit):
         match = _UNIT_TOKEN.match(unit, pos)
         if match is None or match.end() == pos:
             return tokens if unit[pos:].strip() == "" else None
-        tokens.append((match.lastgroup, match[match.lastgroup]))
+        group = cast(str, match.lastgroup)  # every alternative of _UNIT_TOKEN is a named group
+        tokens.append((group, match[group]))
         pos = match.end()
     return tokens
 

@@ -5,6 +5,7 @@ start and the lead-in; each adds a problem at the scenario's key and line."""
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 
@@ -84,7 +85,7 @@ def check_sizes(sc: schema.Scenario, lim: dict, three_d: bool, check: Checker) -
         return False
 
     sv, sl = sc.solver, sc.track.sleepers
-    n_s = sl.count if sl.positions is None else len(sl.positions)
+    n_s = cast(int, sl.count) if sl.positions is None else len(sl.positions)
     kinds = sl.model if isinstance(sl.model, list) else [sl.model]
     per_sleeper = max(3, 2 * (sl.elements + 1) if "flexible" in kinds else 10 if "semi-flexible" in kinds else 3)
     nodes = (n_s - 1) * sv.elements_per_bay + 2 * max(1, sv.elements_per_bay // 2) + 1
@@ -93,6 +94,7 @@ def check_sizes(sc: schema.Scenario, lim: dict, three_d: bool, check: Checker) -
             "freedom (sleepers x elements_per_bay x rails and sleeper DOFs)"):
         return
     mover = sc.vehicle if sc.vehicle is not None else sc.load
+    assert mover is not None
     if sv.duration is not None:
         steps, key, how = sv.duration / sv.time_step, ("solver", "duration"), "duration / time_step"
     elif mover.speed > 0:
@@ -102,7 +104,7 @@ def check_sizes(sc: schema.Scenario, lim: dict, three_d: bool, check: Checker) -
         return  # a stationary load without a duration: prepare reports it
     if over("steps", steps, key, f"the run would take this many time steps ({how})"):
         return
-    n_w = 2 * len(sc.vehicle.wheelsets) if sc.vehicle is not None else len(sc.load.rails)
+    n_w = 2 * len(sc.vehicle.wheelsets) if sc.vehicle is not None else len(cast(schema.ExternalLoad, sc.load).rails)
     if over("history_values", steps * n_w, key, "each per-wheel history would hold this many values (steps x wheels)"):
         return
     over("history_values", (steps / sc.output.decimation + 1) * 2 * n_s, ("output", "decimation"),
@@ -122,6 +124,7 @@ def check_lateral_start(sc: schema.Scenario, problem: RunProblem, check: Checker
     try:
         static_state(problem, banded.factorize(problem.track.stiffness).solve, problem.start_x, 0.0)
     except ContactGeometryError as exc:
+        assert sc.vehicle is not None
         starts = [abs(w.lateral_start) for w in sc.vehicle.wheelsets]
         i = int(np.argmax(starts))
         check.add(("vehicle", "wheelsets", i, "lateral_start"),

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from typing import Any, cast
 
 import numpy as np
 
@@ -59,12 +60,13 @@ def _profile(spec, kind: str, builtin, base_dir: Path, key: tuple, check, max_mb
 
 def _crossing(spec: schema.CrossingSpec, base_dir: Path, check, max_slices: float = math.inf,
               max_mb: float | None = None) -> Crossing | None:
-    options = {"hand": spec.hand, "direction": spec.direction}
+    options: dict[str, Any] = {"hand": spec.hand, "direction": spec.direction}
     try:
         if spec.slices is not None:
             slices = read_slices((base_dir / spec.slices).resolve(), max_slices=max_slices, max_mb=max_mb)
             return Crossing.from_slices(slices, **options)
         d = spec.design
+        assert d is not None  # slices or a design (schema)
         design = CrossingDesign(n=d.n, topping=d.topping, topping_length=d.topping_length, wing_rise=d.wing_rise,
                                 flangeway=d.flangeway, nose_tip=d.nose_tip)
         points = [design.throat, design.nose_tip - design.rise_length, design.nose_tip,
@@ -136,6 +138,7 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
     check.raise_if_any()
     x_table = None
     if crossing is not None:  # at most: every slice on the path, and one position per table_spacing
+        assert c.crossing is not None
         pos = c.crossing.position
         n_x = int(np.count_nonzero((crossing.x > lo - pos) & (crossing.x < hi - pos))) + \
             (hi - lo) / c.crossing.table_spacing + 2
@@ -156,8 +159,9 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
         def rails_at(_x):
             return sides
     else:
+        assert c.crossing is not None
         pos = c.crossing.position
-        x = x_table
+        x = cast(np.ndarray, x_table)  # laid out above, else the table was too large and raise_if_any raised
 
         def rails_at(x_track):
             return crossing.rails_at(x_track - pos, layout)

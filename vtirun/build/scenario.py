@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -56,14 +57,16 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
     check_sizes(sc, lim, three_d, check)  # before anything is allocated
     check.raise_if_any()
     tm, base = build_track(sc.track, sc.solver.elements_per_bay, check, lateral=three_d)
-    vm = build_vehicle(sc.vehicle, check, three_d) if sc.vehicle is not None else placeholder_vehicle(sc.load)
+    vm = (build_vehicle(sc.vehicle, check, three_d) if sc.vehicle is not None
+          else placeholder_vehicle(cast(schema.ExternalLoad, sc.load)))
     irr = build_irregularity(sc.excitation, base_dir, check, lim["file_mb"])
     check.raise_if_any()
 
     sv = sc.solver
     mover = sc.vehicle if sc.vehicle is not None else sc.load
+    assert mover is not None
     speed = mover.speed
-    start = sc.vehicle.start if sc.vehicle is not None else sc.load.position
+    start = sc.vehicle.start if sc.vehicle is not None else cast(schema.ExternalLoad, sc.load).position
     n_steps = _steps(sv, speed, check)
     distance = speed * n_steps * sv.time_step
     start_key = ("vehicle", "start") if sc.vehicle is not None else ("load", "position")
@@ -117,6 +120,7 @@ def _loads(sc: schema.Scenario, tm, base, vm, check: Checker):
     if sc.vehicle is not None:
         k_hertz, wheel_load = wheel_contact(sc, tm, base, vm, check)
         return k_hertz, wheel_load, None, None
+    assert sc.load is not None
     wheel_load = np.full(vm.n_wheels, sc.load.static)
     if sc.load.frequency > 0 and sv.time_step > 1 / (20 * sc.load.frequency):
         check.add(("solver", "time_step"), f"{sv.time_step:.3g} s is too coarse for a {sc.load.frequency:g} Hz "
@@ -130,6 +134,7 @@ def _profile_contact(sc: schema.Scenario, base_dir: Path, start: float, distance
     wheelsets' lateral start positions (n_ws,) [m], each checked against the table."""
     from vtirun.build import profiles  # the profile machinery only for 3-D runs
 
+    assert sc.vehicle is not None
     x0 = start + float(np.min(vm.wheel_x))
     c3, events = profiles.build(sc, base_dir, (x0, start + float(np.max(vm.wheel_x)) + distance),
                                 sc.vehicle.wheel_radius, check)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
 
@@ -41,13 +42,14 @@ def _damping(spec, k: np.ndarray, x: np.ndarray, path: tuple, check: Checker) ->
 def sleeper_positions(s: schema.Sleepers) -> np.ndarray:
     if s.positions is not None:
         return np.asarray(s.positions, float)
-    return s.first + s.spacing * np.arange(s.count)
+    return s.first + cast(float, s.spacing) * np.arange(cast(int, s.count))  # both given without positions
 
 
 def _rail_sections(t: schema.Track):
     base_spec = t.rail
-    base = rails.BUILTIN[base_spec.type] if base_spec.type else rails.RailSection(
-        mass=base_spec.mass, area=base_spec.area, i_vertical=base_spec.i_vertical, i_lateral=base_spec.i_lateral)
+    base = rails.BUILTIN[base_spec.type] if base_spec.type else rails.RailSection(  # all four given without a type
+        mass=cast(float, base_spec.mass), area=cast(float, base_spec.area),
+        i_vertical=cast(float, base_spec.i_vertical), i_lateral=cast(float, base_spec.i_lateral))
     base = base.with_(**{k: getattr(base_spec, k) for k in
                          ("mass", "area", "i_vertical", "i_lateral", "shear_factor", "e", "g", "head_radius")})
     tables: tuple[list, list] = ([], [])
@@ -83,13 +85,13 @@ def _bearers(t: schema.Track, n: int, length: np.ndarray, mass: np.ndarray, chec
     if outside.size and not short.size:
         check.add(p + ("six_foot_overhang",), f"puts the rail seats of sleeper {outside[0]} outside the bearer "
                   f"(length {length[outside[0]]:g} m, gauge {t.gauge:g} m, 6ft overhang {six[outside[0]]:g} m)")
-    bearers = [None] * n
+    bearers: list[track.BeamBearer | None] = [None] * n
     if not (short.size or outside.size):
         section = t.sleepers.section.model_dump()
         for s_, kind in enumerate(kinds):
             if kind == "rigid":
                 continue
-            mult = np.asarray(bearer.PATTERNS[patterns[s_]] if isinstance(patterns[s_], str) else patterns[s_])
+            mult = np.asarray(bearer.PATTERNS[cast(str, patterns[s_])] if isinstance(patterns[s_], str) else patterns[s_])
             if mult[:2].sum() + mult[2] == 0 or mult[3:].sum() + mult[2] == 0:
                 check.add(p + ("pattern",), f"sleeper {s_}: the pattern leaves one end without support")
                 continue

@@ -70,6 +70,7 @@ def wheel_contact(sc: schema.Scenario, tm, base, vm, check: Checker) -> tuple[np
     """Hertz constants (n_w,) and static wheel loads (n_w,); checks the time step
     against the contact frequency."""
     v, sv = sc.vehicle, sc.solver
+    assert v is not None
     try:
         tread = math.inf if v.wheel_transverse_radius is None else v.wheel_transverse_radius
         contact = hertz.wheel_rail_contact(v.wheel_radius, base.head_radius, tread,

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import copy
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import yaml
@@ -34,8 +35,9 @@ class TrackbedModel:
         left, right = k[0::2], k[1::2]
         cess, six = (left, right) if self.cess_is_left else (right, left)
         tb = self.scenario.track.trackbed
-        damp_c = (tb.both or tb.cess).damping.model_dump(mode="python", exclude_none=True)
-        damp_6 = (tb.both or tb.six_foot).damping.model_dump(mode="python", exclude_none=True)
+        # the validator gives either both, or cess and six_foot
+        damp_c = cast(schema.TrackbedSide, tb.both or tb.cess).damping.model_dump(mode="python", exclude_none=True)
+        damp_6 = cast(schema.TrackbedSide, tb.both or tb.six_foot).damping.model_dump(mode="python", exclude_none=True)
         new = schema.Trackbed.model_validate({"cess": {"stiffness": [float(v) for v in cess], "damping": damp_c},
                                               "six_foot": {"stiffness": [float(v) for v in six], "damping": damp_6}})
         return self.scenario.model_copy(update={"track": self.scenario.track.model_copy(update={"trackbed": new})})

@@ -99,11 +99,13 @@ def thesis_method(simulate: Callable[[np.ndarray], np.ndarray], measured_idx: np
             best, step = it, 1.0
         else:
             step *= 0.5
+        assert best is not None  # the first iteration is always accepted
         if best.objective < threshold or step < 0.1:
             break
         # a displacement too large by p% means a stiffness too small by p% (linear spring)
         # (a floor keeps the stiffness positive if a simulated displacement is far off)
         k = spread(best.stiffness[measured_idx] * np.maximum(1.0 + step * best.difference, 0.1))
+    assert best is not None  # max_iterations >= 1
     return Calibration(best.stiffness, simulate(best.stiffness), history)
 
 

@@ -57,7 +57,7 @@ def calibrate_trackbed(
     def show(it):
         typer.echo(f"simulation {show.n}: mean |difference| {it.objective * 100:.2f}%", err=True)
         show.n += 1
-    show.n = 1
+    show.n = 1  # type: ignore[attr-defined]  # a function attribute counts the simulations
     if method is CalMethod.thesis:
         res = tb.thesis_method(model.simulate, idx, data.value, model.k0, model.x, threshold, max_iter, show)
     else:

@@ -87,7 +87,8 @@ def sweep(
     sweep_file: Annotated[Path, typer.Argument(help="sweep YAML file", dir_okay=False)],
     output: Annotated[Path | None, typer.Option("-o", "--output", help="HDF5 study file", dir_okay=False)] = None,
     jobs: Annotated[int, typer.Option("-j", "--jobs", min=1, help="parallel worker processes")] = 1,
-    backend: Annotated[Backend, typer.Option(help="loky (this machine) or dask")] = "loky",
+    # the str default is what typer expects (it converts it to a Backend); mypy sees a str for a Backend
+    backend: Annotated[Backend, typer.Option(help="loky (this machine) or dask")] = "loky",  # type: ignore[assignment]
     scheduler: Annotated[str | None, typer.Option(help="dask scheduler address; none starts a local cluster")] = None,
     list_: Annotated[bool, typer.Option("--list", help="print the cases and stop")] = False,
     yes: Annotated[bool, typer.Option("--yes", help="run even a sweep larger than its confirm_above")] = False,

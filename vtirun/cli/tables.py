@@ -87,6 +87,7 @@ def table_settlement(
     if summary is not None:
         typer.echo(render([st.run_table(summary, uses, traffic)], fmt))
         return
+    assert table is not None  # a study file (not a run file) gives the table
     unknown = [p for p in by or [] if p not in table.params]
     if unknown:
         fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(table.params)}")

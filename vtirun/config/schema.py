@@ -71,7 +71,8 @@ def _walk_sizes(data: Any, limits: dict) -> None:
     """Refuse data (given from Python, or substituted by a sweep) with a list longer
     than list_length or more than yaml_values values: a YAML file is checked so
     already, with lines, as it is read (vtirun.config.yamlsource)."""
-    count, stack = 0, [((), data)]
+    count = 0
+    stack: list[tuple[tuple[Any, ...], Any]] = [((), data)]
     while stack:
         path, node = stack.pop()
         count += 1
@@ -386,6 +387,7 @@ class RailDamping(Strict):
         """(alpha [1/s], beta [s])."""
         if self.ratios is None:
             return (self.alpha or 0.0, self.beta or 0.0)
+        assert self.frequencies is not None  # the validator gives ratios and frequencies together
         w1, w2 = (2 * math.pi * f for f in self.frequencies)
         z1, z2 = self.ratios
         beta = 2 * (z2 * w2 - z1 * w1) / (w2**2 - w1**2)

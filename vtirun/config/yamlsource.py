@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Callable
 
 import yaml
 
@@ -221,6 +221,7 @@ class _Builder:
         self.open: set[int] = set()
 
     def build(self, node: yaml.Node, path: Path, lines: dict[Path, int]) -> Any:
+        build: Callable[..., Any]
         if isinstance(node, yaml.MappingNode) and node.tag == _MAP_TAG:
             build = self._mapping
         elif isinstance(node, yaml.SequenceNode) and node.tag == _SEQ_TAG:

@@ -80,6 +80,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import cast
 
 import numpy as np
 from scipy.interpolate import CubicSpline, PchipInterpolator
@@ -150,8 +151,8 @@ class WheelContact:
         ``rolling_radius`` tilted by the contact angle relative to the axle
         (thesis Eq. A.9), lateral radii from the two curvatures. Raises
         ValueError where Hertz does not apply (conformal, non-convex gap)."""
-        return wheel_rail_contact(self.rolling_radius, _radius(self.rail_curvature),
-                                  _radius(self.wheel_curvature), contact_angle=self.angle,
+        return wheel_rail_contact(self.rolling_radius, _radius(cast(float, self.rail_curvature)),
+                                  _radius(cast(float, self.wheel_curvature)), contact_angle=self.angle,
                                   roll=0.0, e=e, nu=nu)
 
     def hertz_constants(self, e: float = 2.1e11, nu: float = 0.3):

@@ -186,7 +186,7 @@ class TrackContactTable:
         status = self.lookup(x, y_w, roll, out)
         return {name: out[q] for q, name in enumerate(FIELDS)}, status
 
-    def arrays(self) -> dict[str, np.ndarray]:
+    def arrays(self) -> dict[str, np.ndarray | np.generic]:
         """Everything as named arrays (what a cache stores)."""
         return dict(x=self.x, y_start=np.float64(self.y_start), y_step=np.float64(self.y_step),
                     packed=self.packed, gap_ref=self.gap_ref,
@@ -367,8 +367,8 @@ def track_contact_table(rails_at, x, wheel, layout: TrackLayout = TrackLayout(),
         return _table_row(xi, pair, y, wheel, layout, nominal_radius, step, rail_spline,
                           two_point, tol, separation, invalid, e, nu, curvature_window)
 
-    blocks, centred = zip(*(row(xi, pair, y_w) for xi, pair in zip(x, rails)))
-    positions, blocks = list(x), list(blocks)
+    row_blocks, centred = zip(*(row(xi, pair, y_w) for xi, pair in zip(x, rails)))
+    positions, blocks = list(x), list(row_blocks)
     if refine is not None:
         check = np.arange(0, n_y, 4)
         if refine_y is not None:

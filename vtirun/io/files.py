@@ -42,12 +42,12 @@ def alive(pid: int) -> bool:
         return True
 
 
-def remove_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
+def remove_stale_temporaries(folder: str | os.PathLike[str]) -> list[Path]:
     """Remove the temporaries (see :func:`temporary_file`) in ``folder`` that were
     left by processes of this host that no longer exist, e.g. a killed run;
     returns the files removed. Temporaries of other hosts (a shared network
     folder) and of live processes are kept; nothing here raises."""
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(os.scandir(folder))
     except OSError:
@@ -65,7 +65,7 @@ def remove_stale_temporaries(folder: str | os.PathLike) -> list[Path]:
     return removed
 
 
-def write_atomically(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
+def write_atomically(path: str | os.PathLike, write: Callable[[str], object]) -> Path:
     """Call ``write(temporary_name)`` and rename the file it wrote to ``path``: readers
     never see a partial file, and a failure leaves none."""
     path = Path(path)

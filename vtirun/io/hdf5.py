@@ -59,6 +59,7 @@ import os
 import re
 import stat
 from pathlib import Path
+from typing import Literal, NoReturn, overload
 
 import h5py
 import numpy as np
@@ -558,9 +559,14 @@ class Layout:
     def where(self, name: str) -> str:
         return f"{self.prefix}/{name}" if self.prefix else name
 
-    def fail(self, problem: str):
+    def fail(self, problem: str) -> NoReturn:
         raise RunFileError(f"{self.path}: not a complete vtirun {self.kind} file (damaged, or written by another "
                            f"program): {problem}")
+
+    @overload
+    def group(self, name: str, optional: Literal[False] = False) -> h5py.Group: ...
+    @overload
+    def group(self, name: str, optional: bool) -> h5py.Group | None: ...
 
     def group(self, name: str, optional: bool = False) -> h5py.Group | None:
         obj = self.root.get(name)
@@ -569,6 +575,11 @@ class Layout:
         if not isinstance(obj, h5py.Group):
             self.fail(f"no group {self.where(name)}" if obj is None else f"{self.where(name)} is not a group")
         return obj
+
+    @overload
+    def dataset(self, name: str, shape: tuple, dtype: str = "num", optional: Literal[False] = False) -> h5py.Dataset: ...
+    @overload
+    def dataset(self, name: str, shape: tuple, dtype: str = "num", *, optional: bool) -> h5py.Dataset | None: ...
 
     def dataset(self, name: str, shape: tuple, dtype: str = "num", optional: bool = False) -> h5py.Dataset | None:
         """The dataset ``name`` after checking it; ``shape`` holds ints, dimension
@@ -592,6 +603,13 @@ class Layout:
                     self.fail(f"{self.where(name)} is empty (no {_DIMS[d][0]})")
             return obj
         self.fail(f"{self.where(name)} has shape {tuple(obj.shape)}, expected {self._expected(shape)}")
+
+    @overload
+    def members(self, name: str, shape: tuple, dtype: str = "num", required: tuple[str, ...] = (),
+                optional: Literal[False] = False) -> h5py.Group: ...
+    @overload
+    def members(self, name: str, shape: tuple, dtype: str = "num", required: tuple[str, ...] = (),
+                *, optional: bool) -> h5py.Group | None: ...
 
     def members(self, name: str, shape: tuple, dtype: str = "num", required: tuple[str, ...] = (),
                 optional: bool = False) -> h5py.Group | None:

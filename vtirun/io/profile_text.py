@@ -58,7 +58,9 @@ def read_text(path, kind: str, units: str = "mm", *, name: str | None = None,
     """
     path = Path(path)
     scale = length_factor(units, path)
-    ys, zs, lines = [], [], []
+    ys: list[float] = []
+    zs: list[float] = []
+    lines: list[int] = []
     header = 0
     with io.StringIO(read_profile_text(path, max_mb), newline=None) as fh:
         for number, raw in enumerate(fh, start=1):

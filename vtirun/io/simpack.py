@@ -46,6 +46,7 @@ import io
 import math
 import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -91,8 +92,11 @@ def _parse(path: Path, max_mb: float | None = None):
 
     Lines of the file are quoted in messages only as short excerpts, and only
     once the file has shown itself a SIMPACK profile (a ``*.begin`` line)."""
-    blocks = {"header": {}, "spline": {}}
-    seen, stack, points, lines = set(), [], [], []
+    blocks: dict[str, dict[str, Any]] = {"header": {}, "spline": {}}
+    seen: set[str] = set()
+    stack: list[str] = []
+    points: list[Any] = []
+    lines: list[int] = []
     begin_line = None
     with io.StringIO(read_profile_text(path, max_mb), newline=None) as fh:
         for number, raw in enumerate(fh, start=1):

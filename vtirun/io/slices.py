@@ -35,6 +35,7 @@ import io
 import math
 import re
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -115,7 +116,9 @@ def read_slices(path, units: str = "m", *, max_slices: float = math.inf, max_mb:
     number, text = next_line("U_INTPOL")
     _numbers(text, 1, "U_INTPOL", path, number)
 
-    x, profiles, at_line = [], [], []
+    x: list[float] = []
+    profiles: list[Any] = []
+    at_line: list[int] = []
     for k in range(int(nslc)):
         number, text = next_line(f"slice {k + 1} of NSLC = {int(nslc)}")
         match = _SLICE_LINE.match(text)

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,7 +60,7 @@ class CaseRecord:
     values: dict[str, float]
     scenario_yaml: str = ""
     summary: RunSummary | None = None
-    histories: dict[str, np.ndarray] | None = None
+    histories: dict[str, tuple[np.ndarray, str]] | None = None  # name: (values, unit)
     error: str = ""
     traceback: str = ""
 
@@ -167,7 +168,7 @@ def _old_rows(f: h5py.File) -> list[dict]:
 
 
 def commit(path: str | os.PathLike, name: str, sweep_yaml: str, labels: list[str],
-           add: list[CaseRecord] = (), keep: set[str] | None = None) -> Path:
+           add: Sequence[CaseRecord] = (), keep: set[str] | None = None) -> Path:
     """Write the study with the cases ``add`` committed (replacing same ids);
     ``keep`` (ids) drops every other old case, e.g. those no longer in the sweep."""
     path = Path(path)

@@ -88,7 +88,7 @@ class FileTableCache:
             self.folder.mkdir(parents=True, exist_ok=True)
             fd, tmp = temporary_file(path)
             with os.fdopen(fd, "wb") as f:
-                np.savez(f, **arrays)
+                np.savez(f, **arrays)  # type: ignore[arg-type]  # numpy stub: a **dict might hold allow_pickle
             os.replace(tmp, path)
             return path
         except OSError as err:

@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from vtirun.model import beam
 from vtirun.model.patterns import PATTERNS
@@ -252,7 +253,7 @@ class RigidStatic:
         return self.bounce + self.roll * np.asarray(y, float)
 
 
-def rigid_static(y: np.ndarray, springs: np.ndarray, loads: list[tuple[float, float]],
+def rigid_static(y: np.ndarray, springs: ArrayLike, loads: list[tuple[float, float]],
                  extra: tuple[NodeSpring, ...] | list[NodeSpring] = ()) -> RigidStatic:
     """A rigid bearer (bounce and roll) on vertical springs (n,) [N/m] at y (n,) [m],
     plus ``extra`` springs (a vertical one at its y, a roll one on the body's roll),

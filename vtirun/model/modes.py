@@ -4,6 +4,7 @@ checked against."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 import scipy.sparse as sp
@@ -49,7 +50,7 @@ def pinned_pinned_mode(track: TrackModel, estimate: float) -> tuple[float, np.nd
     mid = track.rail_dof[0, (nodes[1:-1] + nodes[2:]) // 2, Z]  # the node half-way to the next sleeper
     keep = (at >= 0) & (mid >= 0)
     at, mid = at[keep], mid[keep]
-    ratio = [np.linalg.norm(v[at]) / max(np.linalg.norm(v[mid]), 1e-300) for v in md.shapes.T]
+    ratio = [np.linalg.norm(v[at]) / cast(float, max(np.linalg.norm(v[mid]), 1e-300)) for v in md.shapes.T]
     i = int(np.argmin(ratio))
     return float(md.frequencies[i]), md.shapes[:, i]
 
@@ -78,4 +79,4 @@ def two_mass_track(rail_mass: float, pad_k: float, sleeper_mass: float, bed_k: f
     m = np.diag([rail_mass, sleeper_mass])
     k = np.array([[pad_k, -pad_k], [-pad_k, pad_k + bed_k]])
     w2 = np.sort(np.linalg.eigvals(np.linalg.solve(m, k)).real)
-    return tuple(float(np.sqrt(w) / (2 * np.pi)) for w in w2)
+    return cast(tuple[float, float], tuple(float(np.sqrt(w) / (2 * np.pi)) for w in w2))  # two eigenvalues

@@ -446,9 +446,9 @@ def assemble(
             e = np.arange(n_el)
             idx.append(np.stack([rail_dof[r, e, w_], rail_dof[r, e, s_],
                                  rail_dof[r, e + 1, w_], rail_dof[r, e + 1, s_]], axis=1))
-    idx = np.concatenate(idx)
-    k_rail = _scatter(idx, np.concatenate(k_blocks), ndof)
-    m_rail = _scatter(idx, np.concatenate(m_blocks), ndof)
+    rail_idx = np.concatenate(idx)
+    k_rail = _scatter(rail_idx, np.concatenate(k_blocks), ndof)
+    m_rail = _scatter(rail_idx, np.concatenate(m_blocks), ndof)
 
     # beam bearers: consecutive nodes of the same sleeper form the elements
     first = np.flatnonzero(np.diff(bearer_sleeper) == 0) if bearer_sleeper.size else np.zeros(0, int)

@@ -17,7 +17,9 @@ are any, otherwise on the wheelsets.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 
@@ -97,9 +99,9 @@ class VehicleModel:
     wheel_x: np.ndarray
     wheel_rail: np.ndarray
     wheel_set: np.ndarray
-    axle_loads: np.ndarray = field(default=None)  # (n_ws,) static axle load [N]
+    axle_loads: np.ndarray = field(default=None)  # type: ignore[arg-type]  # (n_ws,) static axle load [N]; set by assemble
     #: (n_ws, 4) the DOF indices of each wheelset's z, y, roll, yaw (-1: not modelled)
-    wheelset_dofs: np.ndarray = field(default=None)
+    wheelset_dofs: np.ndarray = field(default=None)  # type: ignore[arg-type]  # None: the one-DOF placeholder
 
     @property
     def n_dof(self) -> int:
@@ -113,10 +115,10 @@ class VehicleModel:
 class _Builder:
     """Collects bodies and springs; each body has its DOFs in a dict."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.names: list[str] = []
         self.inertia: list[float] = []
-        self.springs: list[tuple[np.ndarray, float, float]] = []
+        self.springs: list[tuple[dict[int, float], dict[int, float], float, float]] = []
 
     def body(self, name: str, comps: dict[str, float]) -> dict[str, int]:
         dofs = {}
@@ -166,7 +168,7 @@ class _Builder:
         return np.diag(self.inertia), c_mat, k_mat
 
 
-def assemble(wheelsets: list[Wheelset], bogies: list[Bogie] = (), car_body: CarBody | None = None,
+def assemble(wheelsets: list[Wheelset], bogies: Sequence[Bogie] = (), car_body: CarBody | None = None,
              axle_load: float | None = None, lateral: bool = False) -> VehicleModel:
     """Assemble the vehicle; ``axle_load`` [N] is required unless a car body is given;
     ``lateral`` adds every body's lateral and yaw DOFs."""
@@ -192,7 +194,7 @@ def assemble(wheelsets: list[Wheelset], bogies: list[Bogie] = (), car_body: CarB
                          bg.primary_c, bg.primary_lateral if lateral else None)
     if car_body is not None:
         c_ = comps(car_body.mass, car_body.roll_inertia, car_body.yaw_inertia)
-        xc = np.mean([bg.x for bg in bogies])
+        xc = cast(float, np.mean([bg.x for bg in bogies]))  # a numpy float64
         if len({bg.x for bg in bogies}) > 1:
             c_["pitch"] = car_body.pitch_inertia
         d = b.body("car_body", c_)
@@ -205,6 +207,7 @@ def assemble(wheelsets: list[Wheelset], bogies: list[Bogie] = (), car_body: CarB
         if name.endswith(".z"):
             f[i] = m[i, i] * G
     if car_body is None:
+        assert axle_load is not None  # checked above
         carried = [set(bg.wheelsets) for bg in bogies]
         for j, bg in enumerate(bogies):
             own = bg.mass + sum(wheelsets[i].mass for i in bg.wheelsets)

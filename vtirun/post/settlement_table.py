@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from vtirun.post.cases import case_table, ok_cases
@@ -111,9 +113,9 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
         spans = np.array([summaries[i].loaded_span for i in ok]).reshape(-1, 2)
         cols["span_from"], cols["span_to"] = spans[:, 0], spans[:, 1]
         units["span_from"] = units["span_to"] = "m"
-    skipped = {}
+    skipped: dict[str, str] = {}
     for use in uses:
-        vals = []
+        vals: list[Any] = []  # rate arrays, None where a use has none
         for i in ok:
             try:
                 vals.append(rates(summaries[i], use, traffic)[kind])
@@ -124,7 +126,7 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
             continue
         vals = [np.full(2 * summaries[i].sleeper_x.size, np.nan) if v is None else v for i, v in zip(ok, vals)]
         if sleeper is not None:
-            stats = {use.label: [np.nanmax(v[ends], initial=-np.inf) if np.isfinite(v[ends]).any() else np.nan
+            stats: dict[str, Any] = {use.label: [np.nanmax(v[ends], initial=-np.inf) if np.isfinite(v[ends]).any() else np.nan
                                  for v in vals]}
         else:
             st = np.array([_stats(v) for v in vals]).reshape(-1, 3)

@@ -124,6 +124,7 @@ def contact_histories(sol: Solution, shear_yield: float) -> dict[str, np.ndarray
     """The 3-D contact outputs by name (n_t, n_w), with the rail damage indicators
     of Appendix A: T-gamma [N] (Eq. 10.1), the WLRM RCF damage index per pass [-]
     and the surface fatigue index [-] (Eq. 10.3) for the shear yield stress [Pa]."""
+    assert sol.contact is not None  # a run with 3-D contact stores it
     c = {name: sol.contact[:, :, q] for q, name in enumerate(contact3d.OUTPUTS)}
     c["t_gamma"] = damage.t_gamma(c["longitudinal_force"], c["lateral_creep_force"], c["spin_moment"],
                                   c["longitudinal_creepage"], c["lateral_creepage"], c["spin"])
@@ -154,12 +155,14 @@ def support_summary(tr, sol: Solution) -> dict[str, np.ndarray]:
     """Per trackbed spring: where it is, whether it can lift, and its envelopes and events."""
     sup, nl = tr.supports, sol.nonlinear_springs
     n = sup.k.size
+    assert sol.support_envelope is not None  # every run stores the support envelopes
     out = {"sleeper": sup.end // 2, "side": sup.end % 2, "y": sup.y, "nonlinear": np.zeros(n, np.int64),
            "gap": sup.gap, "preload": np.zeros(n), **sol.support_envelope,
            "lift_offs": np.zeros(n, np.int64), "gap_closures": np.zeros(n, np.int64),
            "first_closure_time": np.full(n, np.nan)}
     if nl is not None and nl.size:
         ev = sol.support_events
+        assert ev is not None  # stored whenever there are nonlinear springs
         out["nonlinear"][nl.sup] = 1
         out["preload"][nl.sup] = nl.p0
         out["lift_offs"][nl.sup] = ev[:, 0]
@@ -174,6 +177,7 @@ def bearer_summary(tr, sol: Solution) -> dict[str, np.ndarray] | None:
     if n_bn == 0:
         return None
     env = sol.bearer_envelope
+    assert env is not None  # stored whenever there are bearers
     el = np.flatnonzero(np.diff(tr.bearer_sleeper) == 0)
     return {"node_sleeper": tr.bearer_sleeper, "node_y": tr.bearer_y,
             "max_deflection": env[0, :n_bn], "min_deflection": env[1, :n_bn],

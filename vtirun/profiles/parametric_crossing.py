@@ -71,6 +71,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from functools import cached_property
+from typing import cast
 
 import numpy as np
 from scipy.optimize import brentq
@@ -157,17 +158,17 @@ class CrossingDesign:
     @property
     def intersection(self) -> float:
         """x_ip [m]: where the nose's two gauge lines meet."""
-        return self.nose_tip - self.n * self.tip_width
+        return self.nose_tip - cast(float, self.n) * self.tip_width
 
     @property
     def throat(self) -> float:
         """x_throat [m]: where the wing rail starts to diverge."""
-        return self.intersection - self.n * self.flangeway
+        return self.intersection - cast(float, self.n) * self.flangeway
 
     @property
     def legs_apart(self) -> float:
         """x_legs [m]: where the nose's legs part at gauge depth (nose 4 h_g wide)."""
-        return self.intersection + 4.0 * self.n * self.half_width
+        return self.intersection + 4.0 * cast(float, self.n) * self.half_width
 
     @property
     def wing_end(self) -> float:
@@ -185,11 +186,11 @@ class CrossingDesign:
 
     def wing_offset(self, x: float) -> float:
         """e(x) [m]: lateral offset of the wing rail toward the field side."""
-        return max(x - self.throat, 0.0) / self.n
+        return max(x - self.throat, 0.0) / cast(float, self.n)
 
     def nose_width(self, x: float) -> float:
         """w(x) [m]: width of the nose at gauge depth (x >= nose tip)."""
-        return (x - self.intersection) / self.n
+        return (x - self.intersection) / cast(float, self.n)
 
     # -- sections ----------------------------------------------------------------------
 

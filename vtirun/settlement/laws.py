@@ -41,7 +41,7 @@ import numbers
 import warnings
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Callable, Mapping
+from typing import Any, Callable, Mapping, cast
 
 import numpy as np
 
@@ -176,7 +176,7 @@ def sato_power(ballast_force, passes, *, b: float = 1, a: float | None = None,
         if b not in SATO_POWER_SETS:
             raise ValueError(f"Table 3.5 has sets for b = 1, 2, 3, 4 only, not b = {b}; "
                              "give a and c explicitly")
-        a_table, c_table = SATO_POWER_SETS[b]
+        a_table, c_table = SATO_POWER_SETS[b]  # type: ignore[index]  # b is a whole number here (checked just above)
         a = a_table if a is None else a
         c = c_table if c is None else c
     p = _pressure_kpa(ballast_force, contact_area)
@@ -698,7 +698,7 @@ class LawInfo:
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
                 raise ValueError(f"coefficient {key!r} of law {self.name!r} must be a number, "
                                  f"got {value!r}")
-            if not _SIGN_TESTS[sign](value):
+            if not _SIGN_TESTS[sign](cast(float, value)):
                 raise ValueError(f"coefficient {key!r} of law {self.name!r} must be {sign}, "
                                  f"got {value!r}")
 

@@ -167,6 +167,7 @@ def profile_contact(p: Problem, x: np.ndarray, roll: np.ndarray) -> tuple[np.nda
     positions x (n_w,) [m], for the wheelsets' initial lateral displacement and their
     roll (n_ws,) [rad]: the formulas of :func:`vtirun.solver.contact3d.step_contact`."""
     c3, vm = p.contact3d, p.vehicle
+    assert c3 is not None
     gi, ai, ki = (int(c3.fields[f]) for f in (F_GAP, F_ANGLE, F_K_H))
     y0 = np.zeros(vm.wheelset_dofs.shape[0]) if p.initial_lateral is None else p.initial_lateral
     h = abs(vm.contact_rows[0, vm.wheelset_dofs[0, 2]])

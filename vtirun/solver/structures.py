@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import operator
 from collections import namedtuple
+from collections.abc import Callable
+from typing import Any
 
 import numba
 import numpy as np
@@ -25,16 +27,16 @@ from numba.experimental.jitclass.base import imp_dtor
 from numba.extending import intrinsic
 
 _DTYPES = {"f8": np.dtype(np.float64), "i8": np.dtype(np.int64), "b1": np.dtype(np.bool_)}
-_SCALARS = {"f8": float, "i8": operator.index, "b1": bool}
+_SCALARS: dict[str, Callable[[Any], Any]] = {"f8": float, "i8": operator.index, "b1": bool}
 
 
 def _struct(name: str, summary: str, fields: str):
     """A namedtuple class from a table of lines "name dtype ndim meaning"."""
     rows = [line.split(None, 3) for line in fields.strip().splitlines()]
     spec = {r[0]: (r[1], int(r[2])) for r in rows}
-    cls = namedtuple(name, list(spec), module=__name__)
+    cls = namedtuple(name, list(spec), module=__name__)  # type: ignore[misc]  # field names come from the table
     cls.__doc__ = summary + "\n\nFields (name, dtype, ndim, meaning):\n\n" + fields.strip("\n")
-    cls.spec = spec
+    cls.spec = spec  # type: ignore[attr-defined]  # extra class attribute on a dynamic namedtuple
     return cls
 
 
@@ -232,7 +234,9 @@ e_pw       f8 1  (n_e,) ... the trackbed damper power [W]
 """)
 
 
-def workspace(n_wheels: int, ndof: int, n_ends: int, n_vehicle: int, n_nonlinear: int) -> Workspace:
+def workspace(
+    n_wheels: int, ndof: int, n_ends: int, n_vehicle: int, n_nonlinear: int
+) -> Workspace:  # type: ignore[valid-type]  # a dynamic namedtuple class
     """A :class:`Workspace` for these sizes."""
     nw, nv, nj = n_wheels, n_vehicle, n_nonlinear
     f = {n: np.zeros(ndof) for n in ("w1", "w2", "rhs", "p", "unit", "u_new")}
@@ -256,7 +260,7 @@ def workspace(n_wheels: int, ndof: int, n_ends: int, n_vehicle: int, n_nonlinear
 #: that would let Python call it. Both keep the cold compile of the loop near what one
 #: long function took; neither changes the arithmetic.
 inlined = numba.njit(cache=True, inline="always")
-compiled = numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)
+compiled = numba.njit(cache=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)  # type: ignore[call-overload]  # not in stubs
 
 
 @structref.register

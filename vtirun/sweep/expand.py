@@ -128,6 +128,7 @@ def _range_values(r) -> list:
     start, unit = in_unit_of(r.start, r.start)
     stop, _ = in_unit_of(r.stop, r.start)
     n = _range_count(r)
+    vals: np.ndarray
     if r.num is not None:
         vals = np.geomspace(start, stop, n) if r.spacing == "log" else np.linspace(start, stop, n)
     else:
@@ -142,6 +143,7 @@ def axis_count(axis: Axis) -> int:
         return len(axis.values)
     if axis.range is not None:
         return _range_count(axis.range)
+    assert axis.scale is not None  # the validator gives exactly one of values, range or scale
     return len(axis.scale)
 
 
@@ -168,6 +170,7 @@ def count_cases(sweep: Sweep, source: YamlSource | None = None) -> int:
             problems.raise_if_any()
         total = counts[0]
     else:
+        assert sweep.samples is not None  # the validator gives samples to random and lhs
         total = sweep.samples
     limit = _limits.resolve(sweep.limits)["cases"]
     if total > limit:
@@ -191,6 +194,7 @@ def axis_values(axis: Axis, base_si: dict) -> list:
     if axis.range is not None:
         return _range_values(axis.range)
     base = _get(base_si, parse_path(axis.path))
+    assert axis.scale is not None  # the validator gives exactly one of values, range or scale
     return [_scaled(base, f) for f in axis.scale]
 
 
@@ -248,7 +252,8 @@ def safe_eval(expr: str, lookup) -> float:
         tree = ast.parse(expr, mode="eval")
     except (SyntaxError, ValueError, RecursionError, MemoryError, OverflowError):
         raise ValueError(f"cannot read the expression {excerpt(expr)}") from None
-    nodes, stack = 0, [(tree, 1)]
+    nodes = 0
+    stack: list[tuple[ast.AST, int]] = [(tree, 1)]
     while stack:  # size and depth without recursion
         node, depth = stack.pop()
         nodes += 1
@@ -261,7 +266,8 @@ def safe_eval(expr: str, lookup) -> float:
 
 class _Problems:
     def __init__(self, source: YamlSource | None):
-        self.source, self.items = source, []
+        self.source = source
+        self.items: list[Problem] = []
 
     def add(self, path: tuple, message: str):
         line = line_of(self.source, path) if self.source is not None else None
@@ -285,6 +291,7 @@ def _combinations(sweep: Sweep, values: list[list], base_si: dict, problems: _Pr
         return list(zip(*values))
     rng_seed = sweep.seed
     if sweep.combine == "random":
+        assert sweep.samples is not None  # the validator gives samples to random and lhs
         u = np.random.default_rng(rng_seed).random((sweep.samples, len(axes)))
     else:
         u = qmc.LatinHypercube(d=len(axes), seed=rng_seed).random(sweep.samples)
@@ -381,6 +388,7 @@ def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> l
 def _display(axis: Axis, value):
     """The value as tables show it: its label when the axis has labels."""
     if axis.labels is not None:
+        assert axis.values is not None  # the validator gives labels only with values
         for v, label in zip(axis.values, axis.labels):
             if v == value:
                 return label
@@ -406,7 +414,8 @@ def _validate_case(data, combo, sweep: Sweep, problems: _Problems, derived: int 
                 keys = parse_path(axis.path)
                 if loc[: len(keys)] == keys or keys[: len(loc)] == loc:
                     culprit = i
-            where = ("derived", derived) if derived is not None and culprit is None else ("axes", culprit)
+            where: tuple[str | int | None, ...] = (("derived", derived) if derived is not None and culprit is None
+                                                   else ("axes", culprit))
             if culprit is None and derived is None:
                 where = ("axes",)
             shown = combo[culprit] if culprit is not None else None
