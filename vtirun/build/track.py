@@ -143,6 +143,9 @@ def build_track(t: schema.Track, elements_per_bay: int, check: Checker,
         side = t.trackbed.both or getattr(t.trackbed, name)
         sp = p + ("trackbed", "both" if t.trackbed.both else name)
         k = _along(side.stiffness, xs, sp + ("stiffness",), check)
+        if t.trackbed.usp is not None:
+            k_usp = _along(t.trackbed.usp, xs, p + ("trackbed", "usp"), check)
+            k = k * k_usp / (k + k_usp)  # the USP carries the end's whole force: springs in series
         sides[name] = (k, _damping(side.damping, k, xs, sp + ("damping",), check))
     right = "six_foot" if t.six_foot_side == "right" else "cess"
     left = "cess" if right == "six_foot" else "six_foot"

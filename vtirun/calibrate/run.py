@@ -32,13 +32,17 @@ class TrackbedModel:
         return 2 * np.asarray(sleeper) + rail
 
     def with_stiffness(self, k: np.ndarray) -> schema.Scenario:
+        """The scenario with trackbed stiffness k per end; its USP, voids, tensionless flag
+        and lateral trackbed stay."""
         left, right = k[0::2], k[1::2]
         cess, six = (left, right) if self.cess_is_left else (right, left)
         tb = self.scenario.track.trackbed
         # the validator gives either both, or cess and six_foot
         damp_c = cast(schema.TrackbedSide, tb.both or tb.cess).damping.model_dump(mode="python", exclude_none=True)
         damp_6 = cast(schema.TrackbedSide, tb.both or tb.six_foot).damping.model_dump(mode="python", exclude_none=True)
-        new = schema.Trackbed.model_validate({"cess": {"stiffness": [float(v) for v in cess], "damping": damp_c},
+        kept = tb.model_dump(mode="python", exclude_none=True, exclude={"both", "cess", "six_foot"})
+        new = schema.Trackbed.model_validate({**kept,
+                                              "cess": {"stiffness": [float(v) for v in cess], "damping": damp_c},
                                               "six_foot": {"stiffness": [float(v) for v in six], "damping": damp_6}})
         return self.scenario.model_copy(update={"track": self.scenario.track.model_copy(update={"trackbed": new})})
 
@@ -50,7 +54,10 @@ class TrackbedModel:
 
 
 def trackbed_model(sc: schema.Scenario, source: YamlSource | None) -> TrackbedModel:
-    tr = prepare(sc, source).problem.track
+    """The unknowns are the trackbed springs' own stiffness: with a USP
+    (``track.trackbed.usp``) that is the ballast under it, the USP stays as given."""
+    bare = sc.track.trackbed.model_copy(update={"usp": None})
+    tr = prepare(sc.model_copy(update={"track": sc.track.model_copy(update={"trackbed": bare})}), source).problem.track
     return TrackbedModel(sc, source, np.repeat(tr.sleeper_x, 2), tr.bed_k.ravel().copy(),
                          sc.track.six_foot_side == "right")
 
@@ -63,8 +70,9 @@ def calibrated_yaml(source_data: dict, model: TrackbedModel, k: np.ndarray, note
     old = data["track"]["trackbed"]
     damp_c = (old.get("both") or old.get("cess"))["damping"]
     damp_6 = (old.get("both") or old.get("six_foot"))["damping"]
+    kept = {key: v for key, v in old.items() if key not in ("both", "cess", "six_foot")}
     data["track"]["trackbed"] = {
         "cess": {"stiffness": [f"{v / 1e6:.4g} kN/mm" for v in cess], "damping": damp_c},
-        "six_foot": {"stiffness": [f"{v / 1e6:.4g} kN/mm" for v in six], "damping": damp_6}}
+        "six_foot": {"stiffness": [f"{v / 1e6:.4g} kN/mm" for v in six], "damping": damp_6}, **kept}
     data["description"] = (data.get("description", "") + " " + note).strip()
     return yaml.safe_dump(data, sort_keys=False)

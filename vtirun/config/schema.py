@@ -350,6 +350,10 @@ class Trackbed(Strict):
     tensionless: bool = False
     voids: list[Void] = []
     lateral: LateralTrackbed | None = Field(None, description="needed by the profile contact")
+    usp: Stiffness | None = Field(
+        None, description="[N/m per sleeper end] under-sleeper pad in series with each end's trackbed spring; the "
+                          "trackbed's damping then applies to the combined spring (a loss factor is of the total "
+                          "stiffness, as in thesis Table 6.9)")
 
     @model_validator(mode="after")
     def _sides(self):
