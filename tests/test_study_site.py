@@ -14,7 +14,7 @@ import yaml
 
 from vtirun.build import prepare
 from vtirun.calibrate import trackbed as tb
-from vtirun.calibrate.run import trackbed_model
+from vtirun.calibrate.run import calibrated_yaml, trackbed_model
 from vtirun.config import load
 from vtirun.io.measured import read_per_end
 from vtirun.post.sleeper_points import across, spring_offsets
@@ -121,3 +121,25 @@ def test_calibrating_the_cess_from_the_uniform_start_against_table_6_7():
     k = res.stiffness[idx] / 1e6
     assert np.argmin(k) == np.argmin(T68_CESS) and np.argmax(k) == np.argmax(T68_CESS)
     np.testing.assert_array_less(np.abs(np.log(k / T68_CESS)), np.log(2))
+
+
+def test_calibration_keeps_the_usp_voids_and_lateral_trackbed():
+    """The unknowns are the ballast's stiffness under the USP; what else the trackbed
+    holds (USP, voids, tensionless, lateral springs) stays in the simulations and in the
+    calibrated file (it used to be dropped: a silent change of the model)."""
+    def extra(d):
+        d["track"]["trackbed"]["voids"] = [{"sleeper": 22, "side": "cess", "gap": "0.5 mm"}]
+        d["track"]["trackbed"]["tensionless"] = True
+    sc, src = _scenario("study_site_thesis_calibration.yaml", extra)
+    model = trackbed_model(sc, src)
+    np.testing.assert_allclose(model.k0, 22.9e6)  # the ballast, not the 16.0 kN/mm total
+    again = model.with_stiffness(model.k0)
+    assert again.track.trackbed.model_dump(exclude={"both", "cess", "six_foot"}) == \
+        sc.track.trackbed.model_dump(exclude={"both", "cess", "six_foot"})
+    a, b = prepare(sc, src).problem.track, prepare(again, src).problem.track
+    np.testing.assert_allclose(b.bed_k, a.bed_k, rtol=1e-12)
+    np.testing.assert_array_equal(b.supports.gap, a.supports.gap)
+    assert a.supports.gap.max() == 0.5e-3
+    text = calibrated_yaml(src.data, model, model.k0 * 1.1, "test")
+    tb_out = yaml.safe_load(text)["track"]["trackbed"]
+    assert tb_out["usp"] == "53.5 kN/mm" and tb_out["voids"][0]["sleeper"] == 22 and tb_out["tensionless"] is True
