@@ -77,3 +77,17 @@ def test_the_second_point_moves_with_the_first():
     out = wheel_envelope(packed, x, R, n_point=3, second=3)
     assert out[3] - out[0] == pytest.approx(np.full(out[0].shape, 5e-4), abs=1e-15)
     assert np.array_equal(out[4], out[1])
+
+
+def test_a_ramp_on_a_coarse_table_is_met_between_its_positions():
+    """Positions 10 mm apart on a 1 % ramp: the circle touches s R = 4.6 mm ahead, between
+    two positions. The lowest point over the interpolated rail is found there, so the gap
+    is the closed form's to 1e-8 m, not up to h^2 / (8 R) = 27 um too high."""
+    s, h = 0.01, 0.01
+    x = np.arange(-0.2, 0.2 + h / 2, h)
+    out = wheel_envelope(table(lambda x: -s * x, x), x, R, n_point=3)
+    inner = (x > -0.1) & (x < 0.1)
+    lowered = -s * x[inner] - out[0, 0, inner, 0]
+    assert lowered == pytest.approx(R * (math.sqrt(1 + s * s) - 1.0), abs=1e-8)
+    # the other fields are the interpolated rail's at the touching point
+    assert out[1, 0, inner, 0] - x[inner] == pytest.approx(s * R, abs=2e-5)

@@ -132,9 +132,28 @@ def _on_the_tread(table: tt.TrackContactTable, tread_end: float, check) -> None:
     check.raise_if_any()
 
 
-def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: float, check):
+def online_positions(table: tt.TrackContactTable, side: int, visits: np.ndarray, half_range: float,
+                     min_gap: float = 1e-7) -> np.ndarray:
+    """Table positions [m] for the online search: every wheel position ``visits`` [m]
+    (any shape: each wheelset at each time step) within ``half_range`` [m] of the
+    transfer of ``table`` on rail ``side``, and the table's own positions elsewhere.
+    Positions closer than ``min_gap`` [m] are one (the table's x must increase)."""
+    xe = transfer_position(table, side)
+    if xe is None or not math.isfinite(xe):
+        return table.x
+    v = np.ravel(visits)
+    near = np.sort(v[np.abs(v - xe) <= half_range])
+    far = table.x[np.abs(table.x - xe) > half_range]
+    x = np.sort(np.concatenate([near, far]))
+    return x[np.concatenate([[True], np.diff(x) > min_gap])]
+
+
+def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: float, check,
+          visits: np.ndarray | None = None):
     """(Contact3D, extra irregularity components with the crossing's transfer
-    event) for the scenario; ``path_x`` (lo, hi) [m] the range the wheels cover."""
+    event) for the scenario; ``path_x`` (lo, hi) [m] the range the wheels cover;
+    ``visits`` [m] every wheelset's position at every time step (needed by
+    ``contact.crossing.search: online``)."""
     c = sc.contact
     lim = limits.resolve(sc.limits)
     try:
@@ -185,14 +204,26 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
 
         def rails_at(x_track):
             return crossing.rails_at(x_track - pos, layout)
+    def tabulate(x, refine):
+        return tt.track_contact_table(rails_at, x, wheel, layout, -c.lateral_range, c.lateral_range,
+                                      c.lateral_step, r0, c.two_point, c.young, c.poisson, invalid="nan",
+                                      curvature_window=c.curvature_window, cache=FileTableCache(),
+                                      wheel_envelope=c.crossing is not None and c.crossing.wheel_envelope,
+                                      refine=refine,
+                                      refine_y=None if c.crossing is None else (-c.crossing.refine_lateral,
+                                                                                c.crossing.refine_lateral))
     try:
-        table = tt.track_contact_table(rails_at, x, wheel, layout, -c.lateral_range, c.lateral_range,
-                                       c.lateral_step, r0, c.two_point, c.young, c.poisson, invalid="nan",
-                                       curvature_window=c.curvature_window, cache=FileTableCache(),
-                                       wheel_envelope=c.crossing is not None and c.crossing.wheel_envelope,
-                                       refine=None if c.crossing is None else c.crossing.refine,
-                                       refine_y=None if c.crossing is None else (-c.crossing.refine_lateral,
-                                                                                 c.crossing.refine_lateral))
+        table = tabulate(x, None if c.crossing is None else c.crossing.refine)
+        if crossing is not None and c.crossing is not None and c.crossing.search == "online":
+            assert visits is not None, "the online search needs the wheels' positions"
+            x_online = online_positions(table, 1 if crossing.side == "right" else 0, visits, c.crossing.online_range)
+            if not x_online.size * n_y <= lim["table_points"]:
+                check.add(("contact", "crossing", "search"),
+                          f"the online search needs {x_online.size:.4g} positions times {n_y:.4g} lateral ones, "
+                          f"more than the limit of {lim['table_points']:.4g} table points "
+                          f"({limits.how_to_raise('table_points')}; or narrow contact.lateral_range)")
+                check.raise_if_any()
+            table = tabulate(x_online, None)
     except ContactGeometryError as exc:
         check.add(("contact", "gauge"), f"the wheels find no rail: {exc}")
         check.raise_if_any()

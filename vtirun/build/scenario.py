@@ -136,8 +136,15 @@ def _profile_contact(sc: schema.Scenario, base_dir: Path, start: float, distance
 
     assert sc.vehicle is not None
     x0 = start + float(np.min(vm.wheel_x))
+    visits = None
+    cr = sc.contact.crossing
+    if cr is not None and cr.search == "online" and sc.vehicle.speed > 0:
+        steps = int(round(distance / (sc.vehicle.speed * sc.solver.time_step)))
+        # the positions the step loop puts the wheels at: start + x_w + v t_n (coupled._wheel_positions)
+        t = sc.solver.time_step * np.arange(steps + 1)
+        visits = start + np.unique(vm.wheel_x)[None, :] + sc.vehicle.speed * t[:, None]
     c3, events = profiles.build(sc, base_dir, (x0, start + float(np.max(vm.wheel_x)) + distance),
-                                sc.vehicle.wheel_radius, check)
+                                sc.vehicle.wheel_radius, check, visits)
     irr = excitation.Irregularity(irr.components + tuple(events))
     lateral0 = np.array([w.lateral_start for w in sc.vehicle.wheelsets])
     for i, w in enumerate(sc.vehicle.wheelsets):

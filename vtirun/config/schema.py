@@ -642,6 +642,13 @@ class CrossingSpec(Strict):
     wheel_envelope: bool = Field(True, description="the contact as the wheel's circle meets the crossing along x "
                                  "(it rolls onto a blunt nose tip, bridges a short dip); false: the cross-section "
                                  "under the wheel centre")
+    search: Literal["table", "online"] = Field(
+        "table", description="table: the contact tabulated along x (refined at the transfer); online: searched at "
+        "every position a wheel reaches at a time step within online_range of the transfer (the reference the table "
+        "is checked against; slow, and the table grows by one position per step and wheelset there: raise "
+        "limits.table_points, narrow contact.lateral_range), interpolated only across the track "
+        "(contact.lateral_step)")
+    online_range: Q("m", gt=0, le=10.0, description="online search: this far before and after the transfer") = 1.0
 
     @model_validator(mode="after")
     def _one(self):

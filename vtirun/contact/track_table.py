@@ -152,7 +152,7 @@ OK, OUTSIDE, NAN_CELL = 0, 1, 2
 
 #: Bumped whenever what a table holds or how it is computed changes, so that
 #: cached tables of an older version are never used (part of the cache key).
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3
 
 # lookup_track accepts y_w this far [grid steps] outside the grid: rounding of the ends.
 _EDGE = 1e-9
@@ -576,3 +576,16 @@ def lookup_many(packed, x_tab, y_start, y_step, nominal_radius, xs, ys, roll, ou
     for n in range(xs.size):
         bad += lookup_track(packed, x_tab, y_start, y_step, nominal_radius, xs[n], ys[n], roll, out) != 0
     return bad
+
+
+def sample(packed, x_tab, y_start, y_step, nominal_radius, xs, ys, roll: float = 0.0) -> np.ndarray:
+    """Every field at the positions xs, ys (n,) [m] (wheelset roll ``roll`` [rad]):
+    (n, N_FIELDS, 2), NaN where the lookup fails. For comparing two tables (or a table
+    and the online search) along a run's trajectory."""
+    xs, ys = np.asarray(xs, float), np.asarray(ys, float)
+    out = np.full((xs.size, packed.shape[0], 2), np.nan)
+    one = np.empty((packed.shape[0], 2))
+    for n in range(xs.size):
+        if lookup_track(packed, x_tab, y_start, y_step, nominal_radius, float(xs[n]), float(ys[n]), roll, one) == OK:
+            out[n] = one
+    return out
