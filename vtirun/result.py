@@ -166,3 +166,14 @@ class SettleHistory:
     def loaded(self) -> np.ndarray:
         """(2 n_s,) bool: the ends the loop settles (those every wheelset passed fully)."""
         return self.last.loaded_ends()
+
+
+@dataclass(frozen=True)
+class TrafficRuns:
+    """The vehicle types of a traffic mix beyond the modelled one (see vtirun.mix):
+    ``names`` of all types (type 0, the modelled vehicle, first), ``of_item`` the type
+    of each traffic item, and ``summaries`` the VTI runs of types 1.."""
+
+    names: tuple[str, ...]
+    of_item: tuple[int, ...]
+    summaries: tuple[RunSummary, ...]

@@ -13,10 +13,12 @@ from vtirun.build import Prepared
 from vtirun.config.schema import Scenario
 from vtirun.errors import InputError, NumericalFailure
 from vtirun.linalg import banded
+from vtirun.mix import mix_traffic
 from vtirun.model import excitation, span
 from vtirun.model.track import Z
+from vtirun.post.settlement_table import axle_load as axle_of
 from vtirun.result import RunSummary
-from vtirun.settlement import loop, rates, traffic
+from vtirun.settlement import loop, mix, rates, traffic
 from vtirun.settlement.laws import ValidityWarning
 
 
@@ -98,19 +100,70 @@ def _warn_unloaded(driver: rates.LawUse, sleeper_x: np.ndarray, keep: np.ndarray
             stacklevel=2)
 
 
+@dataclass(frozen=True)
+class MixTypes:
+    """A traffic mix's vehicle types beyond the modelled one, for :func:`settle`: their
+    names (type 0 first), the type of each traffic item, and each type's scenario and
+    prepared run (types 1..; the same track as the modelled vehicle's)."""
+
+    names: tuple[str, ...]
+    of_item: tuple[int, ...]
+    runs: tuple[tuple[Scenario, Prepared], ...]
+
+
+def _type_ends(sc: Scenario, prep: Prepared, prof: np.ndarray, d_force: np.ndarray, text: str | None,
+               steps) -> tuple[RunSummary, dict[str, np.ndarray]]:
+    """One vehicle type's VTI run on the settled rail-top ``prof`` (2, n_nodes) [m]: its
+    summary and its sleeper-end outputs with the settled track's own force change."""
+    p0, track = prep.problem, prep.problem.track
+    comps = prep.irregularity.components + tuple(excitation.measured(r, track.nodes_x, prof[r]) for r in (0, 1))
+    irr = excitation.Irregularity(comps)
+    run = replace(prep, problem=replace(p0, irregularity=irr), irregularity=irr)
+    summary = runner.run(sc, run, text, steps).summary()
+    # the vehicle's forces come on top of the settled track's own redistribution
+    ends = {**summary.envelopes,
+            "max_ballast_force": summary.envelopes["max_ballast_force"] + d_force,
+            "static_ballast_force": summary.envelopes["static_ballast_force"] + d_force}
+    return summary, ends
+
+
+def _mix_increment(driver: rates.LawUse, loaded: list[dict], loads: list[float], shares: np.ndarray, keep):
+    """increment(N, dN) -> (n_e,) [m] of the traffic (one vehicle type, or a mix): each
+    type carries ``shares`` of the N axle passes; S(N + dN) - S(N) of the combined
+    settlement (vtirun.settlement.mix) with this block's outputs, exact for laws linear in N."""
+    def total(n: float) -> np.ndarray:
+        return mix.combined_settlement(driver, loaded, loads, list(shares * n))
+
+    def increment(n: float, dn: float) -> np.ndarray:
+        out = np.zeros(keep.size)
+        out[keep] = total(n + dn) - total(n) if n > 0 else total(n + dn)
+        return out
+
+    return increment
+
+
 def settle(sc: Scenario, prep: Prepared, text: str,
            progress: Callable[[float, float], None] | None = None,
-           steps: Callable[[int, int], None] | None = None) -> SettleResult:
+           steps: Callable[[int, int], None] | None = None, types: MixTypes | None = None) -> SettleResult:
     """Run the long-term loop of the scenario's settlement block (validated by prepare).
     progress(passes, target) after each block; steps(done, total) during each block's
-    VTI run, in time steps."""
+    VTI run, in time steps. With ``types`` (a traffic mix) every block runs each vehicle
+    type on the settled track, one after the other, and settles the ends all of them
+    passed fully by the mix's combined settlement."""
     assert sc.settlement is not None
     block, lt = sc.settlement, sc.settlement.long_term
     driver = rates.resolve(block.laws[:1])[0]
     p0 = prep.problem
-    check_span(p0, "solver.distance" if sc.solver.distance is not None else "solver.duration")
+    key = "solver.distance" if sc.solver.distance is not None else "solver.duration"
+    check_span(p0, key)
     axle = float(np.mean(p0.vehicle.axle_loads))
-    tr_ = traffic.combine(block.traffic, axle)
+    if types is None:
+        tr_ = traffic.combine(block.traffic, axle)
+    else:
+        for _, p in types.runs:
+            check_span(p.problem, key)
+        tr_ = mix_traffic(block.traffic, types.of_item, types.names,
+                          [axle] + [float(np.mean(p.problem.vehicle.axle_loads)) for _, p in types.runs])
     track = p0.track
     fac = banded.factorize(track.stiffness)
     profiles, last = [], {}
@@ -120,19 +173,13 @@ def settle(sc: Scenario, prep: Prepared, text: str,
     def vti(settlement: np.ndarray):
         prof, d_force = settled_state(track, fac, settlement)
         profiles.append(prof)
-        comps = prep.irregularity.components + tuple(
-            excitation.measured(r, track.nodes_x, prof[r]) for r in (0, 1))
-        irr = excitation.Irregularity(comps)
-        run = replace(prep, problem=replace(p0, irregularity=irr), irregularity=irr)
-        summary = runner.run(sc, run, text, steps).summary()
+        summary, ends = _type_ends(sc, prep, prof, d_force, text, steps)
         last["summary"] = summary
-        # the vehicle's forces come on top of the settled track's own redistribution
-        ends = {**summary.envelopes,
-                "max_ballast_force": summary.envelopes["max_ballast_force"] + d_force,
-                "static_ballast_force": summary.envelopes["static_ballast_force"] + d_force}
-        load = float(np.mean(np.bincount(summary.wheel_set, weights=summary.static_wheel_load)))
-        # only the ends every wheelset passed fully settle: the others saw part of a passage
-        keep = summary.loaded_ends()
+        load = axle_of(summary)
+        others = [_type_ends(s_, p_, prof, d_force, None, steps) for s_, p_ in types.runs] if types else []
+        # only the ends every wheelset (of every vehicle type) passed fully settle: the
+        # others saw part of a passage
+        keep = np.logical_and.reduce([summary.loaded_ends()] + [o[0].loaded_ends() for o in others])
         if not keep.any():
             raise NumericalFailure(f"the VTI run passes no sleeper end fully ({summary.span_note()}): lengthen "
                                    "solver.distance so that the vehicle runs over the part of the track to settle")
@@ -140,12 +187,11 @@ def settle(sc: Scenario, prep: Prepared, text: str,
         _warn_unloaded(driver, track.sleeper_x, keep, np.asarray(ends["static_ballast_force"]), fresh, warned,
                        summary.side_names())
 
-        def increment(n: float, dn: float) -> np.ndarray:
-            # S(N + dN) - S(N) with this block's outputs: exact for laws linear in N
-            out = np.zeros(keep.size)
-            after = rates.settlement_after(driver, loaded, load, n + dn)
-            out[keep] = after - rates.settlement_after(driver, loaded, load, n) if n > 0 else after
-            return out
+        shares = (np.array([p.passes_per_day for p in tr_.parts]) / tr_.passes_per_day
+                  if isinstance(tr_, traffic.Mix) else np.ones(1))
+        increment = _mix_increment(driver, [loaded] + [{k: np.asarray(v)[keep] for k, v in o[1].items()}
+                                                       for o in others],
+                                   [load] + [axle_of(o[0]) for o in others], shares, keep)
 
         outputs = {"max_contact_force": float(summary.max_raw.max()),
                    "max_filtered_force": float(summary.max_filtered.max()),

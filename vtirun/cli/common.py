@@ -163,4 +163,5 @@ def laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: s
     from vtirun.post.settlement_table import laws_and_traffic as resolve
 
     text = hdf5.scenario_text(result_file, case, command) if command else hdf5.scenario_text(result_file, case)
-    return resolve(text, str(result_file), summary, laws, default)
+    runs = hdf5.read_traffic(result_file, command) if hdf5.kind_of(result_file) == hdf5.FORMAT else None
+    return resolve(text, str(result_file), summary, laws, default, runs)

@@ -38,8 +38,11 @@ def simulate(
     scenario: ScenarioPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="HDF5 result file", dir_okay=False)],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar")] = False,
+    jobs: Annotated[int, typer.Option("-j", "--jobs", min=1, help="parallel worker processes for the other "
+                                      "vehicle types of a traffic mix")] = 1,
 ):
-    """Run one scenario and write its result to HDF5."""
+    """Run one scenario and write its result to HDF5; with a traffic mix (traffic items
+    naming their own vehicles) also one run per other vehicle type, stored with it."""
     from vtirun.cli.progress import Bar, step_progress
     from vtirun.io import hdf5
     from vtirun.runner import run
@@ -47,16 +50,35 @@ def simulate(
     with Bar(quiet) as bar:
         bar.phase("building the model")
         sc, source, prep = prepared(scenario, output)
+        mix = _traffic_types(sc, scenario, source)
         bar.phase("starting the step loop (static state, kernel)")
         result = run(sc, prep, scenario.read_text(), step_progress(bar))
+        runs = None
+        if mix is not None:
+            from vtirun.mix import run_types
+            from vtirun.result import TrafficRuns
+
+            bar.phase(f"running the traffic's other {len(mix.vehicles) - 1} vehicle type(s)")
+            runs = TrafficRuns(mix.names, mix.of_item, tuple(run_types(sc, mix, scenario.parent, jobs)))
         bar.phase("writing")
         bar.note(str(output))
-        hdf5.write(result, output)
+        hdf5.write(result, output, runs)
     t = result.timing
     # where the time went, phase by phase (the step loop's own time is in the result's timing)
     spent = ", ".join(f"{name.split(' (')[0]} {seconds:.1f} s" for name, seconds in bar.durations())
     typer.echo(f"wrote {output}: {prep.problem.n_steps} steps, {int(t['ndof'])} DOFs, "
                f"step loop {t['loop_s']:.2f} s; {spent}")
+
+
+def _traffic_types(sc, scenario: Path, source):
+    """The vehicle types of a scenario whose traffic items name vehicles (None if none
+    does); their files are read now, so that a bad one stops before any run."""
+    if sc.settlement is None or all(it.vehicle is None for it in sc.settlement.traffic):
+        return None
+    from vtirun.config.load import traffic_vehicles
+    from vtirun.mix import vehicle_types
+
+    return vehicle_types(sc, traffic_vehicles(sc, scenario.parent, source))
 
 
 @app.command()
@@ -173,9 +195,16 @@ def settle(
     with Bar() as bar:
         bar.phase("building the model")
         sc, source, prep = prepared(scenario, output)
+        found = _traffic_types(sc, scenario, source)
+        types = None
+        if found is not None and found.is_mix:
+            from vtirun.mix import prepared_types
+            from vtirun.settle import MixTypes
+
+            types = MixTypes(found.names, found.of_item, prepared_types(sc, found, scenario.parent))
         loop = SettleProgress(bar, growth)
         try:
-            res = run_settle(sc, prep, text, progress=loop.block_done, steps=loop.steps)
+            res = run_settle(sc, prep, text, progress=loop.block_done, steps=loop.steps, types=types)
         except (RuntimeError, ContactFailure) as exc:
             fail(f"{scenario}: {exc}", code=1)
         bar.phase("writing")

@@ -707,13 +707,20 @@ class Law(Strict):
 
 
 class TrafficItem(Strict):
-    """Axle passes of the modelled vehicle: trains per day x axles per train, or
-    tonnage per year with the axle load it is carried on."""
+    """Axle passes: trains per day x axles per train, or tonnage per year with the axle
+    load it is carried on. By default of the modelled vehicle (its forces, and for
+    trains its axle load); ``vehicle`` names this item's own (a vehicle block, or the
+    path of a YAML file holding one, alone or as a scenario's ``vehicle:``), which
+    then runs a VTI simulation of its own (see vtirun.settlement.mix)."""
 
     trains_per_day: float | None = Field(None, ge=0, le=1e5)
     axles_per_train: int | None = Field(None, ge=1, le=10_000)
     mgt_per_year: float | None = Field(None, ge=0, le=1e4, description="million gross tonnes per year")
     axle_load: Q(FORCE_OR_MASS, gt=0, description="axle load the tonnage is carried on") | None = None
+    vehicle: Vehicle | Annotated[str, Field(min_length=1, max_length=1000)] | None = Field(
+        None, description="this item's vehicle: a vehicle block, or a YAML file (relative to the scenario file) "
+                          "holding one, alone or under a `vehicle:` key; default: the modelled vehicle")
+    name: str | None = Field(None, max_length=200, description="name of the vehicle type in tables")
 
     @model_validator(mode="after")
     def _form(self):

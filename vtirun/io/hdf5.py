@@ -67,7 +67,7 @@ import numpy as np
 from vtirun import __version__
 from vtirun.errors import InputError, NumericalFailure
 from vtirun.io import journal
-from vtirun.result import UNITS, Result, RunSummary
+from vtirun.result import UNITS, Result, RunSummary, TrafficRuns
 
 FORMAT = "vtirun-run/1"
 STUDY_FORMAT = "vtirun-study/1"  # written by vtirun.io.study
@@ -129,8 +129,9 @@ def write_histories(root: h5py.Group, result: Result, decimation: int = 1):
         _put(h, "contact_force", result.contact_force[::decimation], "N")
 
 
-def write(result: Result, path: str | os.PathLike) -> Path:
-    """Write ``result`` atomically to ``path``; returns the path."""
+def write(result: Result, path: str | os.PathLike, traffic: TrafficRuns | None = None) -> Path:
+    """Write ``result`` atomically to ``path``; returns the path. ``traffic``: the other
+    vehicle types of a traffic mix, written under /traffic (:func:`write_traffic`)."""
 
     def fill(f: h5py.File):
         f.attrs.update({"format": FORMAT, "vtirun_version": result.version,
@@ -149,8 +150,31 @@ def write(result: Result, path: str | os.PathLike) -> Path:
         d = f.create_group("diagnostics")
         _put(d, "iterations", result.iterations, "")
         d.attrs.update({k: float(v) for k, v in result.timing.items()})
+        if traffic is not None:
+            write_traffic(f, traffic)
 
     return atomic_write(path, fill)
+
+
+def write_traffic(root: h5py.Group, t: TrafficRuns) -> None:
+    """/traffic, attrs names (type 0 first), of_item; /traffic/type<k>/ the summary groups
+    of vehicle type k >= 1 (as a run file's)."""
+    g = root.create_group("traffic")
+    g.attrs["names"] = list(t.names)
+    g.attrs["of_item"] = np.asarray(t.of_item, dtype=np.int64)
+    for k, s in enumerate(t.summaries, start=1):
+        write_summary(g.create_group(f"type{k}"), s)
+
+
+def read_traffic(path: str | os.PathLike, command: str | None = None) -> TrafficRuns | None:
+    """The other vehicle types of a run file's traffic mix, None when it has none."""
+    with open_file(path, (FORMAT, SETTLE_FORMAT), command) as f:
+        if "traffic" not in f:
+            return None
+        g = f["traffic"]
+        names = tuple(str(n) for n in g.attrs["names"])
+        return TrafficRuns(names, tuple(int(k) for k in g.attrs["of_item"]),
+                           tuple(read_summary(g[f"type{k}"]) for k in range(1, len(names))))
 
 
 def atomic_write(path: str | os.PathLike, fill) -> Path:

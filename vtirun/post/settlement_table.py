@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from vtirun.post.cases import case_table, ok_cases
 from vtirun.post.table import Table
-from vtirun.result import RunSummary
+from vtirun.result import RunSummary, TrafficRuns
+from vtirun.settlement.mix import combined_settlement
 from vtirun.settlement.rates import LawUse, settlement_after
-from vtirun.settlement.traffic import Traffic
+from vtirun.settlement.traffic import Mix, Traffic
 
 #: laws shown when a scenario names none: those driven by the VTI outputs
 DEFAULT_LAWS = ("guerin", "sato_force", "frohling", "energy_total", "energy_total_dynamic", "energy_dissipated")
@@ -35,12 +37,39 @@ def axle_load(s: RunSummary) -> float:
     return float(np.mean(np.bincount(s.wheel_set, weights=s.static_wheel_load)))
 
 
+@dataclass(frozen=True)
+class MixRuns(Mix):
+    """A traffic mix with the VTI runs of its vehicle types 1.. (type 0 is the run whose
+    rates are asked for)."""
+
+    runs: tuple[RunSummary, ...] = ()
+
+
+def _mix_rates(s: RunSummary, use: LawUse, mix: MixRuns) -> dict[str, np.ndarray]:
+    """:func:`rates` of a traffic mix: each type's passes in the period, combined by the
+    law's rule (vtirun.settlement.mix); the ends every type's run loaded fully."""
+    runs = (s, *mix.runs)
+    keep = np.logical_and.reduce([r.loaded_ends() for r in runs])
+    ends = [{k: np.asarray(v)[keep] for k, v in r.envelopes.items()} for r in runs]
+    loads = [axle_load(r) for r in runs]
+    out = {}
+    for kind, span in {"per_100_days": {"days": 100.0}, "per_mgt": {"mgt": 1.0}}.items():
+        full = np.full(keep.size, np.nan)
+        if keep.any():
+            full[keep] = combined_settlement(use, ends, loads, mix.split(**span))
+        out[kind] = full
+    return out
+
+
 def rates(s: RunSummary, use: LawUse, traffic: Traffic | None) -> dict[str, np.ndarray]:
     """Settlement of a fresh track per sleeper end (2 n_s,) [m]: over the first 100 days
     and the first MGT of ``traffic``, or over the first million passes when no traffic
-    is given. Only the ends of the loaded span are evaluated (NaN elsewhere): the
-    others saw part of a passage or none. Raises ValueError when the law cannot be
-    evaluated (e.g. a force ratio without a static load)."""
+    is given; for a traffic mix (MixRuns) combined over its vehicle types. Only the ends
+    of the loaded span are evaluated (NaN elsewhere): the others saw part of a passage or
+    none. Raises ValueError when the law cannot be evaluated (e.g. a force ratio without
+    a static load)."""
+    if isinstance(traffic, MixRuns):
+        return _mix_rates(s, use, traffic)
     keep = s.loaded_ends()
     e = {k: np.asarray(v)[keep] for k, v in s.envelopes.items()}
     p = axle_load(s)
@@ -87,6 +116,9 @@ def run_table(s: RunSummary, laws: list[LawUse], traffic: Traffic | None, track:
             name = f"{use.label} {kind.replace('_', ' ')}"
             cols[name], units[name], scale[name] = val, "mm", 1e3
     basis = (f"{traffic.passes_per_day:.0f} axle passes per day" if traffic else "no traffic given")
+    if isinstance(traffic, MixRuns):
+        basis += " of " + ", ".join(f"{n} {p.passes_per_day:.0f}" for n, p in zip(traffic.names, traffic.parts))
+        basis += " (the vehicle types' runs combined by each law's rule; the ends every type's run loaded fully)"
     note = f"; not evaluated: {'; '.join(skipped)}" if skipped else ""
     return Table(f"Settlement rate{track} per sleeper end ({basis}; {s.span_note()}, the others not "
                  f"evaluated){note}", cols, units, scale)
@@ -144,17 +176,19 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
 
 
 def laws_and_traffic(scenario_text: str, name: str, summary: RunSummary, laws: list[str] | None,
-                     default: tuple[str, ...] | None = None) -> tuple[list[LawUse] | None, Traffic | None]:
+                     default: tuple[str, ...] | None = None, runs: TrafficRuns | None = None
+                     ) -> tuple[list[LawUse] | None, Traffic | None]:
     """The settlement laws and traffic a table or plot of a stored run uses: the laws
     named (``laws``), else the stored scenario's settlement block, else ``default``; the
-    traffic of the stored block (None without one). ``name`` names the file in messages;
-    InputError for an unknown law or bad coefficients."""
+    traffic of the stored block (None without one), a MixRuns when its items name
+    vehicles of their own, whose runs ``runs`` holds. ``name`` names the file in
+    messages; InputError for an unknown law or bad coefficients, and for a traffic mix
+    without its runs (a study case, a settle file)."""
     from vtirun.config import load
     from vtirun.config.schema import Law
     from vtirun.errors import InputError, ScenarioError
     from vtirun.settlement.laws import UnknownLawError
     from vtirun.settlement.rates import resolve
-    from vtirun.settlement.traffic import combine
 
     try:
         block = load.loads(scenario_text, name)[0].settlement
@@ -164,7 +198,23 @@ def laws_and_traffic(scenario_text: str, name: str, summary: RunSummary, laws: l
              [Law(name=n) for n in default] if default else None)
     try:
         uses = resolve(specs) if specs else None
-        traffic = combine(block.traffic, axle_load(summary)) if block else None
+        traffic = _traffic(block, summary, runs, name) if block else None
     except (UnknownLawError, ValueError) as exc:
         raise InputError(f"{name}: {exc.args[0] if exc.args else exc}") from None
     return uses, traffic
+
+
+def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) -> Traffic:
+    """The stored block's traffic: summed, or a mix with the runs of its vehicle types."""
+    from vtirun.errors import InputError
+    from vtirun.mix import mix_traffic
+    from vtirun.settlement.traffic import combine
+
+    if all(it.vehicle is None for it in block.traffic):
+        return combine(block.traffic, axle_load(summary))
+    if runs is None:
+        raise InputError(f"{name}: settlement.traffic names vehicles of its own, and this file does not hold their "
+                         "runs (only `vtirun simulate` runs a traffic mix's vehicle types, not yet sweeps or "
+                         "`vtirun settle --table rates`): settlement of the mix is not available here")
+    mix = mix_traffic(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
+    return MixRuns(mix.passes_per_day, mix.tonnes_per_day, mix.parts, mix.names, runs.summaries)

@@ -50,8 +50,9 @@ def law_inputs(ends: Mapping[str, np.ndarray], axle_load: float, passes) -> dict
     return inputs
 
 
-def settlement_after(use: LawUse, ends, axle_load: float, passes: float) -> np.ndarray:
-    """Settlement [m] of each end of a fresh track after ``passes`` passes, shape (2 n_s,)."""
+def settlement_after(use: LawUse, ends, axle_load: float, passes: float | np.ndarray) -> np.ndarray:
+    """Settlement [m] of each end of a fresh track after ``passes`` passes (a number, or one
+    per end), shape (2 n_s,)."""
     inputs = law_inputs(ends, axle_load, passes)
     if use.info.variadic_inputs:
         exps = use.coefficients["exponents"]

@@ -1,0 +1,104 @@
+"""A traffic mix: one VTI run per distinct vehicle type of a scenario's traffic.
+
+Type 0 is the scenario's modelled vehicle (or its prescribed load); every traffic
+item that names a vehicle of its own (vtirun.config.schema.TrafficItem.vehicle) adds
+a type unless an earlier item or the modelled vehicle is the same. The other types
+run as the scenario with only its vehicle replaced (same track, excitation, solver),
+in parallel through the sweeps' joblib executor. How their settlement combines is
+:mod:`vtirun.settlement.mix`'s rule.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+from vtirun.config.schema import Scenario, Vehicle
+from vtirun.errors import NumericalFailure
+from vtirun.result import RunSummary
+from vtirun.settlement import traffic
+
+
+@dataclass(frozen=True)
+class VehicleTypes:
+    """The distinct vehicles (type 0: the modelled one, None for a prescribed load),
+    their names for tables, and the type index of each traffic item."""
+
+    vehicles: tuple[Vehicle | None, ...]
+    names: tuple[str, ...]
+    of_item: tuple[int, ...]
+
+    @property
+    def is_mix(self) -> bool:
+        return len(self.vehicles) > 1
+
+
+def _key(v: Vehicle | None) -> str:
+    return json.dumps(v.model_dump(mode="python") if v is not None else None, sort_keys=True, default=str)
+
+
+def vehicle_types(sc: Scenario, vehicles: list[Vehicle | None]) -> VehicleTypes:
+    """The types of the scenario's traffic, given each item's vehicle (None: the modelled
+    one; see vtirun.config.load.traffic_vehicles, which reads the files)."""
+    items = sc.settlement.traffic if sc.settlement is not None else []
+    found, names, of_item = [_key(sc.vehicle)], ["modelled"], []
+    for item, v in zip(items, vehicles):
+        key = _key(sc.vehicle) if v is None else _key(v)
+        if key not in found:
+            found.append(key)
+            label = item.name or (item.vehicle if isinstance(item.vehicle, str) else f"vehicle {len(found) - 1}")
+            names.append(label)
+        of_item.append(found.index(key))
+    typed = [sc.vehicle] + [next(v for v in vehicles if v is not None and _key(v) == k) for k in found[1:]]
+    return VehicleTypes(tuple(typed), tuple(names), tuple(of_item))
+
+
+def type_data(sc: Scenario, vehicle: Vehicle) -> dict:
+    """The scenario data (SI) of one vehicle type's run: the vehicle replaced, no
+    settlement block (the run only gives the VTI outputs)."""
+    data = sc.model_dump(mode="python", exclude_none=True, exclude={"settlement", "vehicle", "load"})
+    data["vehicle"] = vehicle.model_dump(mode="python", exclude_none=True)
+    return data
+
+
+def run_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path, jobs: int = 1) -> list[RunSummary]:
+    """Summaries of the VTI runs of types 1.. (type 0 is the scenario's own run), in
+    parallel on ``jobs`` loky workers. NumericalFailure naming the type when one fails."""
+    from joblib import Parallel, delayed
+
+    from vtirun.sweep.execute import run_case
+
+    todo = [(name, type_data(sc, v)) for name, v in zip(types.names[1:], types.vehicles[1:]) if v is not None]
+    if not todo:
+        return []
+    with Parallel(n_jobs=min(jobs, len(todo)), backend="loky", inner_max_num_threads=1) as par:
+        records = par(delayed(run_case)(name, data, str(base_dir), False) for name, data in todo)
+    for rec in records:
+        if rec.status != "ok":
+            raise NumericalFailure(f"the traffic's vehicle type {rec.id!r} failed: {rec.error}")
+    return [rec.summary for rec in records]
+
+
+def mix_traffic(items, of_item, names, axle_loads: list[float]) -> traffic.Mix:
+    """Passes and tonnage of each vehicle type: the sum of its traffic items (``of_item``:
+    the type of each), trains carrying the type's mean static axle load ``axle_loads[type]``
+    [N]. ValueError for zero passes."""
+    parts = []
+    for t in range(len(names)):
+        each = [traffic.item_traffic(it, axle_loads[t]) for it, k in zip(items, of_item) if k == t]
+        parts.append(traffic.Traffic(sum(p.passes_per_day for p in each), sum(p.tonnes_per_day for p in each)))
+    return traffic.Mix.of(parts, names)
+
+
+def prepared_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path) -> tuple:
+    """(scenario, prepared run) of each vehicle type 1.., for runs in this process (the
+    long-term loop); ScenarioError when a type's run cannot be built."""
+    from vtirun.build import prepare
+
+    out = []
+    for v in types.vehicles[1:]:
+        assert v is not None  # types 1.. are named vehicles
+        sc_t = Scenario.model_validate(type_data(sc, v))
+        out.append((sc_t, prepare(sc_t, None, Path(base_dir))))
+    return tuple(out)
