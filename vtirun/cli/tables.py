@@ -73,6 +73,7 @@ class SettleTable(str, Enum):
     ends = "ends"
     blocks = "blocks"
     rates = "rates"
+    neighbours = "neighbours"
 
 
 @table_app.command("settlement")
@@ -85,9 +86,13 @@ def table_settlement(
                                                 "instead of statistics along the panel")] = None,
     table: Annotated[SettleTable | None, typer.Option(
         help="a settle file: history (per block), ends (per sleeper end), blocks (per block and end, for CSV) or "
-             "rates (the last block's rates); default history and ends")] = None,
+             "rates (the last block's rates); default history and ends. With --percentiles: ends or neighbours")
+    ] = None,
     every: Annotated[bool, typer.Option("--all", help="a settle file: every sleeper end, not only the loaded "
                                         "span")] = False,
+    percentiles: Annotated[tuple[float, float, float] | None, typer.Option(
+        "--percentiles", help="a study: three percentiles [%] across its cases (e.g. 5 50 95) per sleeper end and "
+                              "of the differential settlement between neighbours")] = None,
     fmt: Annotated[Format, typer.Option("--format")] = Format.text,
 ):
     """Settlement: the settled state after each block (settle file), the settlement rate
@@ -97,7 +102,14 @@ def table_settlement(
 
     command = "table settlement"
     found = hdf5.kind_of(result_file, (hdf5.FORMAT, hdf5.SETTLE_FORMAT, hdf5.STUDY_FORMAT), command)
-    if found != hdf5.SETTLE_FORMAT and (table is not None or every):
+    if percentiles is not None and found != hdf5.STUDY_FORMAT:
+        fail(f"{result_file}: --percentiles is for a study file (percentiles across its cases); this is a "
+             f"{hdf5.kind_name(found)} file")
+    if percentiles is not None and table not in (None, SettleTable.ends, SettleTable.neighbours):
+        fail(f"--table {table.value}: with --percentiles give ends or neighbours")
+    if table is SettleTable.neighbours and percentiles is None:
+        fail("--table neighbours goes with --percentiles (a study)")
+    if found != hdf5.SETTLE_FORMAT and percentiles is None and (table is not None or every):
         fail(f"{result_file}: --table and --all are for settle files (`vtirun settle`); this is a "
              f"{hdf5.kind_name(found)} file")
     if found == hdf5.SETTLE_FORMAT and table is not SettleTable.rates:
@@ -127,6 +139,19 @@ def table_settlement(
     unknown = [p for p in by or [] if p not in table_.params]
     if unknown:
         fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(table_.params)}")
+    if percentiles is not None:
+        if by or sleeper is not None:
+            fail("--percentiles summarises every case per sleeper end: it goes without --by and --sleeper")
+        if not all(0 <= p <= 100 for p in percentiles):
+            fail(f"--percentiles {' '.join(f'{p:g}' for p in percentiles)}: percentiles are within 0 and 100")
+        if every:
+            fail("--all is for settle files; --percentiles shows every sleeper end")
+        csv_needs_one(fmt, None if table is None else table.value, ["ends", "neighbours"])
+        spread = st.percentile_tables(table_.ids, table_.status, table_.params, summaries, uses, traffic,
+                                      tuple(percentiles))
+        chosen = {None: spread, SettleTable.ends: spread[:1], SettleTable.neighbours: spread[1:]}[table]
+        typer.echo(render(chosen, fmt))
+        return
     if sleeper is not None and sleeper >= first.sleeper_x.size:
         fail(f"{result_file}: --sleeper {sleeper}: the track has sleepers 0 to {first.sleeper_x.size - 1}")
     typer.echo(render([st.study_table(table_.ids, table_.status, table_.params, summaries, uses, traffic, by,

@@ -218,3 +218,57 @@ def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) ->
                          "`vtirun settle --table rates`): settlement of the mix is not available here")
     mix = mix_traffic(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
     return MixRuns(mix.passes_per_day, mix.tonnes_per_day, mix.parts, mix.names, runs.summaries)
+
+
+def case_percentiles(values: np.ndarray, q) -> np.ndarray:
+    """Percentiles ``q`` (n_q,) [%] over the cases (axis 0) of ``values`` (n_cases, n),
+    ignoring NaN: (n_q, n), NaN where no case has a value (linear interpolation between
+    order statistics, numpy's default)."""
+    values = np.asarray(values, float)
+    out = np.full((len(q), values.shape[1]), np.nan)
+    some = np.isfinite(values).any(axis=0)
+    if some.any():
+        out[:, some] = np.nanpercentile(values[:, some], q, axis=0)
+    return out
+
+
+def neighbour_difference(settlement: np.ndarray) -> np.ndarray:
+    """|S(s + 1) - S(s)| of neighbouring sleepers on each side: (..., 2 n_s) ordered [s0 left,
+    s0 right, ...] -> (..., 2 (n_s - 1)) ordered [pair 0 left, pair 0 right, ...] [m]."""
+    s = np.asarray(settlement, float)
+    pairs = s.reshape(s.shape[:-1] + (-1, 2))
+    return np.abs(np.diff(pairs, axis=-2)).reshape(s.shape[:-1] + (-1,))
+
+
+def percentile_tables(ids, status, params, summaries: dict[str, RunSummary], uses: list[LawUse],
+                      traffic: Traffic | None, q: tuple[float, ...]) -> list[Table]:
+    """Across a study's finished cases (e.g. the samples of a random trackbed field): the
+    percentiles ``q`` [%] of each law's settlement per sleeper end, and of the differential
+    settlement |S(s + 1) - S(s)| between neighbouring sleepers on each side."""
+    ok, _ = ok_cases(ids, status, params)
+    kind = "per_100_days" if traffic else "per_1e6_passes"
+    first = summaries[ok[0]]
+    n_s = first.sleeper_x.size
+    sides = np.tile(np.array(first.side_names(), dtype=object), n_s)
+    ends: dict[str, np.ndarray] = {"sleeper": np.repeat(np.arange(n_s), 2), "x": np.repeat(first.sleeper_x, 2),
+                                   "side": sides}
+    pairs: dict[str, np.ndarray] = {"sleeper": np.repeat(np.arange(n_s - 1), 2),
+                                    "next": np.repeat(np.arange(1, n_s), 2), "side": sides[:-2]}
+    units, scale = {"x": "m"}, {}
+    skipped = []
+    for use in uses:
+        try:
+            vals = np.array([rates(summaries[i], use, traffic)[kind] for i in ok])
+        except ValueError as exc:  # e.g. a force ratio without a static load
+            skipped.append(f"{use.label}: {exc}")
+            continue
+        for table, data in ((ends, vals), (pairs, neighbour_difference(vals))):
+            for p, v in zip(q, case_percentiles(data, q)):
+                name = f"{use.label} P{p:g}"
+                table[name], units[name], scale[name] = v, "mm", 1e3
+    note = f"; not evaluated: {'; '.join(skipped)}" if skipped else ""
+    what = f"{kind.replace('_', ' ')} across {len(ok)} cases, percentiles {', '.join(f'P{p:g}' for p in q)}"
+    span = "over each case's loaded span (blank: an end no case loaded fully)"
+    return [Table(f"Settlement {what}, per sleeper end {span}{note}", ends, units, scale),
+            Table(f"Differential settlement |S(s+1) - S(s)| between neighbouring sleepers on each side, {what} "
+                  f"{span}{note}", pairs, units, scale)]

@@ -139,6 +139,8 @@ def _range_values(r) -> list:
 
 def axis_count(axis: Axis) -> int:
     """How many values an axis takes, without laying them out."""
+    if axis.random_field is not None:
+        return axis.random_field.samples
     if axis.values is not None:
         return len(axis.values)
     if axis.range is not None:
@@ -187,8 +189,57 @@ def _with_unit(v: float, unit: str):
     return v if not unit else f"{v!r} {unit}"
 
 
+def _sleeper_x(sleepers: dict) -> np.ndarray:
+    """Sleeper positions [m] of a scenario's (SI) sleepers block."""
+    if sleepers.get("positions") is not None:
+        return np.asarray(sleepers["positions"], float)
+    return sleepers["first"] + sleepers["spacing"] * np.arange(sleepers["count"])
+
+
+def _along_values(spec: dict, x: np.ndarray) -> np.ndarray:
+    """An along-track quantity (SI data of schema.along_track) at the positions x (n,)."""
+    if spec.get("value") is not None:
+        return np.full(x.size, float(spec["value"]))
+    if spec.get("per_sleeper") is not None:
+        if len(spec["per_sleeper"]) != x.size:
+            raise ValueError(f"the base trackbed has {len(spec['per_sleeper'])} values per sleeper but there are "
+                             f"{x.size} sleepers")
+        return np.asarray(spec["per_sleeper"], float)
+    return np.interp(x, spec["table"]["x"], spec["table"]["value"])
+
+
+#: the path a random_field axis sets
+FIELD_PATH = "track.trackbed"
+
+
+def field_values(axis: Axis, base_si: dict) -> list[dict]:
+    """The trackbed blocks (SI data) of a random_field axis, one per sample: per-sleeper
+    cess and 6ft stiffness, the base's damping and other keys (vtirun.sweep.random_field)."""
+    from vtirun.sweep.random_field import field_factor
+
+    rf = axis.random_field
+    assert rf is not None
+    if axis.path != FIELD_PATH:
+        raise ValueError(f"a random_field axis sets the trackbed: its path is {FIELD_PATH}, not {excerpt(axis.path)}")
+    tb = base_si["track"]["trackbed"]
+    x = _sleeper_x(base_si["track"]["sleepers"])
+    sides = {side: tb[side] if tb.get(side) is not None else tb["both"] for side in ("cess", "six_foot")}
+    mean = rf.si("mean")
+    base = np.stack([np.full(x.size, mean) if mean is not None else _along_values(sides[side]["stiffness"], x)
+                     for side in ("cess", "six_foot")], axis=1)
+    length = rf.si("correlation_length")
+    assert length is not None  # required
+    factors = field_factor(x, rf.cov, length, rf.correlation, rf.side_correlation, rf.seed, rf.samples)
+    keep = {k: v for k, v in tb.items() if v is not None and k not in ("both", "cess", "six_foot")}
+    return [{**keep, **{side: {"stiffness": {"per_sleeper": (base[:, j] * f[:, j]).tolist()},
+                               "damping": sides[side]["damping"]} for j, side in enumerate(("cess", "six_foot"))}}
+            for f in factors]
+
+
 def axis_values(axis: Axis, base_si: dict) -> list:
     """The values an axis takes, as they are substituted into the scenario data."""
+    if axis.random_field is not None:
+        return field_values(axis, base_si)
     if axis.values is not None:
         return list(axis.values)
     if axis.range is not None:
@@ -338,6 +389,9 @@ def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> l
         paths.append(keys)
     derived_keys = [checked_path(("derived", j), d.path) for j, d in enumerate(sweep.derived)]
     problems.raise_if_any()
+    # a random field's values are whole blocks: tables show them as "sample k"
+    shown = [{id(v): f"sample {k}" for k, v in enumerate(vals)} if a.random_field is not None else {}
+             for a, vals in zip(sweep.axes, values)]
 
     cases, seen = [], {}
     for combo in _combinations(sweep, values, base_si, problems):
@@ -361,7 +415,7 @@ def expand(sweep: Sweep, base_data: dict, source: YamlSource | None = None) -> l
         if cid in seen:
             continue
         seen[cid] = True
-        params = {a.label: _display(a, v) for a, v in zip(sweep.axes, combo)}
+        params = {a.label: shown[i].get(id(v), _display(a, v)) for i, (a, v) in enumerate(zip(sweep.axes, combo))}
         params.update({d.path: _get(sc.model_dump(mode="python"), k) for d, k in zip(sweep.derived, derived_keys)})
         cases.append(Case(cid, params, data, sc))
     problems.raise_if_any()

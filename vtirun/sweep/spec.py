@@ -38,10 +38,52 @@ class Range(Strict):
         return self
 
 
+class RandomField(Strict):
+    """A spatially correlated lognormal field of trackbed stiffness along the panel,
+    one field per case (vtirun.sweep.random_field): mean (default: the base value of
+    each sleeper end), coefficient of variation, correlation length of ln K,
+    exponential or gaussian correlation, cess-6ft correlation, seed and samples."""
+
+    samples: int = Field(ge=1, le=100_000, description="fields drawn: one case each")
+    cov: float = Field(gt=0, le=3, description="coefficient of variation of the stiffness")
+    correlation_length: float | str = Field(description="[m] correlation length of ln K, a number or '3 m'")
+    correlation: Literal["exponential", "gaussian"] = Field(
+        "exponential", description="exp(-d/L) or exp(-(d/L)^2) of ln K at distance d")
+    side_correlation: float = Field(1.0, ge=-1, le=1, description="correlation of ln K between the cess and the "
+                                    "6ft end of a sleeper")
+    mean: float | str | None = Field(None, description="[N/m] mean stiffness of every end, e.g. '60 kN/mm'; "
+                                     "default: the base scenario's stiffness of each end")
+    seed: int = Field(0, ge=0, le=2**63 - 1)
+
+    @model_validator(mode="after")
+    def _units(self):
+        from vtirun.units import to_si
+
+        for key, unit in (("correlation_length", "m"), ("mean", "N/m")):
+            value = getattr(self, key)
+            if value is None:
+                continue
+            try:
+                si = to_si(value, unit)
+            except ValueError as exc:
+                raise ValueError(f"{key}: {exc}") from None
+            if not si > 0:
+                raise ValueError(f"{key}: {value!r} must be positive")
+        return self
+
+    def si(self, key: str) -> float | None:
+        """``correlation_length`` [m] or ``mean`` [N/m] in SI (None: not given)."""
+        from vtirun.units import to_si
+
+        value = getattr(self, key)
+        return None if value is None else to_si(value, "m" if key == "correlation_length" else "N/m")
+
+
 class Axis(Strict):
     """One swept quantity: ``path`` into the scenario (``track.pads.vertical_stiffness``,
     ``track.sleepers.mass[3]``, ``excitation[0].dip_angle``, a whole block), and its
-    values as a list, a range, or scale factors applied to the base value."""
+    values as a list, a range, scale factors applied to the base value, or (path
+    ``track.trackbed``) random fields of trackbed stiffness."""
 
     path: str = Field(min_length=1, max_length=500)
     name: str | None = Field(None, max_length=200, description="column name in tables; default the path")
@@ -49,12 +91,14 @@ class Axis(Strict):
     range: Range | None = None
     scale: list[float] | None = Field(None, min_length=1)
     labels: list[str] | None = Field(None, description="names shown for the values (e.g. for whole blocks)")
+    random_field: RandomField | None = Field(None, description="path track.trackbed: a random trackbed "
+                                             "stiffness field per case")
 
     @model_validator(mode="after")
     def _one(self):
-        given = [k for k in ("values", "range", "scale") if getattr(self, k) is not None]
+        given = [k for k in ("values", "range", "scale", "random_field") if getattr(self, k) is not None]
         if len(given) != 1:
-            raise ValueError("give exactly one of values, range or scale")
+            raise ValueError("give exactly one of values, range, scale or random_field")
         if self.labels is not None and (self.values is None or len(self.labels) != len(self.values)):
             raise ValueError("labels go with values, one label per value")
         return self
