@@ -134,3 +134,44 @@ def test_long_term_loop_with_a_mix(tmp_path):
     fresh = _rates(_simulate(_mix(tmp_path, sc["settlement"]["traffic"], "fresh.yaml")), "guerin")
     ok = np.isfinite(fresh["per_mgt"])
     np.testing.assert_allclose(got[ok], fresh["per_mgt"][ok], rtol=1e-9)
+
+
+def test_sweep_with_a_mix_each_case_its_own_vehicle_runs(tmp_path):
+    """A sweep (random trackbed fields) over a traffic mix: each case runs its vehicle types
+    and the study's settlement per case equals `vtirun simulate` of that case's scenario."""
+    from vtirun.cli.common import laws_and_traffic as cli_laws
+    from vtirun.cli.common import study_traffic
+    from vtirun.io import study
+
+    coach = {"trains_per_day": 50, "axles_per_train": 36}
+    loco = {"trains_per_day": 50, "axles_per_train": 4, "vehicle": LOCO, "name": "loco"}
+    base = _mix(tmp_path, [coach, loco], "base.yaml")
+    sweep = {"name": "mix field", "base": "base.yaml", "axes": [{"path": "track.trackbed", "random_field": {
+        "samples": 2, "cov": 0.3, "correlation_length": "2 m", "seed": 4}}]}
+    (tmp_path / "sweep.yaml").write_text(yaml.safe_dump(sweep))
+    out = tmp_path / "study.h5"
+    res = runner.invoke(app, ["sweep", str(tmp_path / "sweep.yaml"), "-o", str(out)])
+    assert res.exit_code == 0, res.output
+    res = runner.invoke(app, ["table", "settlement", "--percentiles", "5", "50", "95", str(out), "--law", "guerin"])
+    assert res.exit_code == 0, res.output
+    _, summaries = study.read_all(out)
+    first = next(iter(summaries))
+    uses, tr = cli_laws(out, summaries[first], ["guerin"], first)
+    per_case = study_traffic(out, summaries, tr)
+    for i, s in summaries.items():
+        (tmp_path / f"{i}.yaml").write_text(hdf5.scenario_text(out, i))
+        alone = _rates(_simulate(tmp_path / f"{i}.yaml"), "guerin")["per_100_days"]
+        got = rates(s, uses[0], per_case[i])["per_100_days"]
+        ok = np.isfinite(got)
+        assert ok.sum() >= 12
+        np.testing.assert_allclose(got[ok], alone[ok], rtol=1e-9)
+    assert base.exists()
+
+
+def test_a_vehicle_type_that_leaves_the_track_names_its_item(tmp_path):
+    far = {**LOCO, "start": 30.0}
+    path = _mix(tmp_path, [{"trains_per_day": 50, "axles_per_train": 36},
+                           {"trains_per_day": 5, "axles_per_train": 4, "vehicle": far, "name": "far"}])
+    res = runner.invoke(app, ["validate", str(path)])
+    assert res.exit_code == 2
+    assert "with the vehicle of settlement.traffic[1] ('far')" in res.output and "last sleeper" in res.output

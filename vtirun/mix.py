@@ -91,14 +91,23 @@ def mix_traffic(items, of_item, names, axle_loads: list[float]) -> traffic.Mix:
     return traffic.Mix.of(parts, names)
 
 
-def prepared_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path) -> tuple:
+def prepared_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path, file: str | None = None) -> tuple:
     """(scenario, prepared run) of each vehicle type 1.., for runs in this process (the
-    long-term loop); ScenarioError when a type's run cannot be built."""
+    long-term loop); ScenarioError naming the traffic item (in ``file``, the scenario's)
+    when a type's run cannot be built."""
     from vtirun.build import prepare
+    from vtirun.errors import Problem, ScenarioError
 
     out = []
-    for v in types.vehicles[1:]:
+    for t, v in enumerate(types.vehicles[1:], start=1):
         assert v is not None  # types 1.. are named vehicles
         sc_t = Scenario.model_validate(type_data(sc, v))
-        out.append((sc_t, prepare(sc_t, None, Path(base_dir))))
+        try:
+            out.append((sc_t, prepare(sc_t, None, Path(base_dir))))
+        except ScenarioError as exc:  # say which traffic item's vehicle it is
+            item = types.of_item.index(t)
+            raise ScenarioError([Problem(p.file or file, ("settlement", "traffic", item, *p.path)
+                                         if p.path[:1] == ("vehicle",) else p.path, None,
+                                         f"with the vehicle of settlement.traffic[{item}] ({types.names[t]!r}): "
+                                         f"{p.message}") for p in exc.problems]) from None
     return tuple(out)

@@ -163,5 +163,26 @@ def laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: s
     from vtirun.post.settlement_table import laws_and_traffic as resolve
 
     text = hdf5.scenario_text(result_file, case, command) if command else hdf5.scenario_text(result_file, case)
-    runs = hdf5.read_traffic(result_file, command) if hdf5.kind_of(result_file) == hdf5.FORMAT else None
+    kind = hdf5.kind_of(result_file)
+    runs = None
+    if kind == hdf5.FORMAT:
+        runs = hdf5.read_traffic(result_file, command)
+    elif kind == hdf5.STUDY_FORMAT and case is not None:
+        from vtirun.io import study
+
+        runs = study.read_traffic(result_file, [case], command)[case]
     return resolve(text, str(result_file), summary, laws, default, runs)
+
+
+def study_traffic(result_file: Path, summaries: dict, traffic, command: str | None = None):
+    """A study's traffic for its tables: ``traffic`` (that of its first case) for every
+    case, or, for a traffic mix, each case's own (its vehicle types' runs)."""
+    from vtirun.io import hdf5, study
+    from vtirun.post.settlement_table import MixRuns
+    from vtirun.post.settlement_table import laws_and_traffic as resolve
+
+    if not isinstance(traffic, MixRuns):
+        return traffic
+    runs = study.read_traffic(result_file, list(summaries), command)
+    return {i: resolve(hdf5.scenario_text(result_file, i, command), str(result_file), s, None, ("guerin",),
+                       runs[i])[1] for i, s in summaries.items()}

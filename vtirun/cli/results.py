@@ -8,7 +8,7 @@ from typing import Annotated
 
 import typer
 
-from vtirun.cli.common import App, Format, fail, laws_and_traffic, render, study_summaries
+from vtirun.cli.common import App, Format, fail, laws_and_traffic, render, study_summaries, study_traffic
 
 app = App()
 
@@ -131,6 +131,7 @@ def report(
         t, summaries = study_summaries(result_file, "report")
         sample = next(iter(summaries))
         uses, traffic = laws_and_traffic(result_file, summaries[sample], None, sample)
+        traffic = study_traffic(result_file, summaries, traffic, "report")
         page = rp.study_page(result_file.name, t, summaries, uses, traffic, hdf5.scenario_text(result_file, sample))
     typer.echo(f"wrote {write_report(output, page)}")
 

@@ -28,9 +28,15 @@ def validate(scenario: ScenarioPath):
     """Check a scenario file (schema and model checks) without running it."""
 
     sc, source, prep = prepared(scenario)
+    mix = _traffic_types(sc, scenario, source)
+    if mix is not None:
+        from vtirun.mix import prepared_types
+
+        prepared_types(sc, mix, scenario.parent, str(scenario))  # each vehicle type's run builds
     p = prep.problem
+    types = f", a traffic mix of {len(mix.vehicles)} vehicle types" if mix is not None else ""
     typer.echo(f"{scenario}: valid — {p.track.ndof} track DOFs, {p.vehicle.n_dof} vehicle DOFs, "
-               f"{p.vehicle.n_wheels} wheels, {p.n_steps} steps of {p.newmark.dt:g} s")
+               f"{p.vehicle.n_wheels} wheels, {p.n_steps} steps of {p.newmark.dt:g} s{types}")
 
 
 @app.command()
@@ -201,7 +207,7 @@ def settle(
             from vtirun.mix import prepared_types
             from vtirun.settle import MixTypes
 
-            types = MixTypes(found.names, found.of_item, prepared_types(sc, found, scenario.parent))
+            types = MixTypes(found.names, found.of_item, prepared_types(sc, found, scenario.parent, str(scenario)))
         loop = SettleProgress(bar, growth)
         try:
             res = run_settle(sc, prep, text, progress=loop.block_done, steps=loop.steps, types=types)

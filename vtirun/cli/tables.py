@@ -8,7 +8,16 @@ from typing import Annotated
 
 import typer
 
-from vtirun.cli.common import App, Format, csv_needs_one, fail, laws_and_traffic, render, study_summaries
+from vtirun.cli.common import (
+    App,
+    Format,
+    csv_needs_one,
+    fail,
+    laws_and_traffic,
+    render,
+    study_summaries,
+    study_traffic,
+)
 
 study_app = App(no_args_is_help=True, help="Inspect study files.")
 
@@ -136,6 +145,7 @@ def table_settlement(
         typer.echo(render([st.run_table(summary, uses, traffic, track)], fmt))
         return
     assert table_ is not None  # a study file (not a run file) gives the table
+    traffic = study_traffic(result_file, summaries, traffic, command)
     unknown = [p for p in by or [] if p not in table_.params]
     if unknown:
         fail(f"{result_file}: no swept parameter {unknown[0]!r}; the parameters are {', '.join(table_.params)}")

@@ -169,12 +169,17 @@ def write_traffic(root: h5py.Group, t: TrafficRuns) -> None:
 def read_traffic(path: str | os.PathLike, command: str | None = None) -> TrafficRuns | None:
     """The other vehicle types of a run file's traffic mix, None when it has none."""
     with open_file(path, (FORMAT, SETTLE_FORMAT), command) as f:
-        if "traffic" not in f:
-            return None
-        g = f["traffic"]
-        names = tuple(str(n) for n in g.attrs["names"])
-        return TrafficRuns(names, tuple(int(k) for k in g.attrs["of_item"]),
-                           tuple(read_summary(g[f"type{k}"]) for k in range(1, len(names))))
+        return traffic_of(f)
+
+
+def traffic_of(root: h5py.Group) -> TrafficRuns | None:
+    """The /traffic group under ``root`` (a run file, or one case of a study), None without one."""
+    if "traffic" not in root:
+        return None
+    g = root["traffic"]
+    names = tuple(str(n) for n in g.attrs["names"])
+    return TrafficRuns(names, tuple(int(k) for k in g.attrs["of_item"]),
+                       tuple(read_summary(g[f"type{k}"]) for k in range(1, len(names))))
 
 
 def atomic_write(path: str | os.PathLike, fill) -> Path:

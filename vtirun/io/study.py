@@ -12,7 +12,8 @@ Layout (datasets carry a ``unit`` attribute as in run files)::
     /cases/params/<axis> (n,) the value substituted, as text ("120 kN/mm")
     /cases/values/<axis> (n,) the same in SI units (NaN where not a number)
     /case/<id>/          attrs name, six_foot_side, filter_cutoff; scenario (YAML);
-                         sleepers/, summary/ as in a run file; histories/ when asked
+                         sleepers/, summary/ as in a run file; histories/ when asked;
+                         traffic/ (a traffic mix's other vehicle types) as in a run file
 
 Each finished case is committed in place (:class:`Appender`): its row is appended to
 the /cases columns (chunked, extendible) and its group written, under a rollback journal
@@ -49,9 +50,11 @@ from vtirun.io.hdf5 import (
     open_file,
     read_summary,
     study_case,
+    traffic_of,
     write_summary,
+    write_traffic,
 )
-from vtirun.result import RunSummary
+from vtirun.result import RunSummary, TrafficRuns
 
 FORMAT = STUDY_FORMAT
 _TEXT = h5py.string_dtype()
@@ -77,6 +80,7 @@ class CaseRecord:
     histories: dict[str, tuple[np.ndarray, str]] | None = None  # name: (values, unit)
     error: str = ""
     traceback: str = ""
+    traffic: TrafficRuns | None = None  # the other vehicle types of a traffic mix
 
 
 def _open(path, command: str | None = None):
@@ -154,6 +158,12 @@ def read_all(path, command: str | None = None) -> tuple[CasesTable, dict[str, Ru
         return table, {i: read_summary(groups[i]) for i in table.ids if i in done}  # in the table's order
 
 
+def read_traffic(path, ids, command: str | None = None) -> dict[str, TrafficRuns | None]:
+    """The traffic-mix runs of the cases ``ids`` (None for a case without a mix)."""
+    with _open(path, command) as f:
+        return {i: traffic_of(study_case(f, i)) for i in ids}
+
+
 def _name(label: str) -> str:
     return label.replace("/", "|")  # HDF5 names cannot hold "/"; the label attribute keeps it
 
@@ -182,6 +192,8 @@ def _write_case(cases: h5py.Group, r: CaseRecord):
     g = cases.create_group(r.id)
     g.create_dataset("scenario", data=r.scenario_yaml, dtype=_TEXT)
     write_summary(g, r.summary)
+    if r.traffic is not None:
+        write_traffic(g, r.traffic)
     if r.histories:
         h = g.create_group("histories")
         for k, (arr, unit) in r.histories.items():

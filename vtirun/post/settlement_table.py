@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Union
 
 import numpy as np
 
@@ -84,6 +85,15 @@ def rates(s: RunSummary, use: LawUse, traffic: Traffic | None) -> dict[str, np.n
     return out
 
 
+#: a study's traffic: the same for every case, or one per case id (a traffic mix: each
+#: case holds its own vehicle types' runs), or None
+StudyTraffic = Union[Traffic, Mapping[str, Traffic], None]
+
+
+def _of_case(traffic: StudyTraffic, case: str) -> Traffic | None:
+    return traffic.get(case) if isinstance(traffic, Mapping) else traffic
+
+
 def _stats(v: np.ndarray) -> tuple[float, float, float]:
     """Mean, standard deviation and maximum of the finite values (NaN when none)."""
     v = v[np.isfinite(v)]
@@ -131,7 +141,7 @@ AT_SLEEPER = {"displacement": ("max_displacement", "mm", 1e3), "velocity": ("max
 
 
 def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: list[LawUse],
-                traffic: Traffic | None, by: list[str] | None = None, sleeper: int | None = None) -> Table:
+                traffic: StudyTraffic, by: list[str] | None = None, sleeper: int | None = None) -> Table:
     """Per case: each law's rate as mean, standard deviation and maximum along the panel,
     or, with ``sleeper``, the VTI quantities and the rates at that sleeper (the larger of
     its two ends). With ``by``, one row per distinct value of those parameters holding
@@ -153,7 +163,7 @@ def study_table(ids, status, params, summaries: dict[str, RunSummary], uses: lis
         vals: list[Any] = []  # rate arrays, None where a use has none
         for i in ok:
             try:
-                vals.append(rates(summaries[i], use, traffic)[kind])
+                vals.append(rates(summaries[i], use, _of_case(traffic, i))[kind])
             except ValueError as exc:  # e.g. a force ratio without a static load
                 skipped.setdefault(use.label, str(exc))
                 vals.append(None)
@@ -214,8 +224,8 @@ def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) ->
         return combine(block.traffic, axle_load(summary))
     if runs is None:
         raise InputError(f"{name}: settlement.traffic names vehicles of its own, and this file does not hold their "
-                         "runs (only `vtirun simulate` runs a traffic mix's vehicle types, not yet sweeps or "
-                         "`vtirun settle --table rates`): settlement of the mix is not available here")
+                         "runs (`vtirun simulate` and `vtirun sweep` store them; a settle file holds only the "
+                         "modelled vehicle's last run): the settlement of the mix is not available from it")
     mix = mix_traffic(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
     return MixRuns(mix.passes_per_day, mix.tonnes_per_day, mix.parts, mix.names, runs.summaries)
 
@@ -241,7 +251,7 @@ def neighbour_difference(settlement: np.ndarray) -> np.ndarray:
 
 
 def percentile_tables(ids, status, params, summaries: dict[str, RunSummary], uses: list[LawUse],
-                      traffic: Traffic | None, q: tuple[float, ...]) -> list[Table]:
+                      traffic: StudyTraffic, q: tuple[float, ...]) -> list[Table]:
     """Across a study's finished cases (e.g. the samples of a random trackbed field): the
     percentiles ``q`` [%] of each law's settlement per sleeper end, and of the differential
     settlement |S(s + 1) - S(s)| between neighbouring sleepers on each side."""
@@ -258,7 +268,7 @@ def percentile_tables(ids, status, params, summaries: dict[str, RunSummary], use
     skipped = []
     for use in uses:
         try:
-            vals = np.array([rates(summaries[i], use, traffic)[kind] for i in ok])
+            vals = np.array([rates(summaries[i], use, _of_case(traffic, i))[kind] for i in ok])
         except ValueError as exc:  # e.g. a force ratio without a static load
             skipped.append(f"{use.label}: {exc}")
             continue

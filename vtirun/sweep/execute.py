@@ -89,6 +89,7 @@ def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
             prep = prepare(sc, None, Path(base_dir))
             result = run(sc, prep, text or None, None if steps_dir is None else progress_files.writer(steps_dir,
                                                                                                       case_id))
+            traffic = _traffic_runs(sc, Path(base_dir))
     except Exception as exc:  # noqa: BLE001 - any failure of one case is recorded, the others go on
         msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         return study.CaseRecord(case_id, "failed", time.perf_counter() - t0, {}, {},
@@ -100,7 +101,22 @@ def run_case(case_id: str, data: dict, base_dir: str, histories: bool,
                 "sleeper_time": (result.time_hist, "s"),
                 "end_displacement": (result.end_z, "m"), "ballast_force": (result.ballast_force, "N")}
     return study.CaseRecord(case_id, "ok", time.perf_counter() - t0, {}, {}, scenario_yaml=text,
-                            summary=result.summary(), histories=hist)
+                            summary=result.summary(), histories=hist, traffic=traffic)
+
+
+def _traffic_runs(sc: Scenario, base_dir: Path):
+    """A case's traffic mix: the runs of its other vehicle types, one after the other in
+    this worker (the cases are the parallelism); None when no traffic item names a vehicle."""
+    if sc.settlement is None or all(it.vehicle is None for it in sc.settlement.traffic):
+        return None
+    from vtirun.config.load import traffic_vehicles
+    from vtirun.mix import prepared_types, vehicle_types
+    from vtirun.result import TrafficRuns
+    from vtirun.runner import run
+
+    types = vehicle_types(sc, traffic_vehicles(sc, base_dir))
+    runs = tuple(run(s, p).summary() for s, p in prepared_types(sc, types, base_dir))
+    return TrafficRuns(types.names, types.of_item, runs)
 
 
 @contextmanager
