@@ -134,6 +134,10 @@ def test_long_term_loop_with_a_mix(tmp_path):
     fresh = _rates(_simulate(_mix(tmp_path, sc["settlement"]["traffic"], "fresh.yaml")), "guerin")
     ok = np.isfinite(fresh["per_mgt"])
     np.testing.assert_allclose(got[ok], fresh["per_mgt"][ok], rtol=1e-9)
+    # the last block's rates on the settled track combine the last runs of both types
+    res = runner.invoke(app, ["table", "settlement", str(out), "--table", "rates"])
+    assert res.exit_code == 0, res.output
+    assert "of modelled 1800, vehicle 1 200" in res.output.replace("\n", " ")
 
 
 def test_sweep_with_a_mix_each_case_its_own_vehicle_runs(tmp_path):

@@ -17,7 +17,7 @@ from vtirun.mix import mix_traffic
 from vtirun.model import excitation, span
 from vtirun.model.track import Z
 from vtirun.post.settlement_table import axle_load as axle_of
-from vtirun.result import RunSummary
+from vtirun.result import RunSummary, TrafficRuns
 from vtirun.settlement import loop, mix, rates, traffic
 from vtirun.settlement.laws import ValidityWarning
 
@@ -26,7 +26,7 @@ from vtirun.settlement.laws import ValidityWarning
 class SettleResult:
     """Blocks of the loop, the traffic, the rail-top profiles (n_b + 1, 2, n_nodes) [m]
     at the nodes nodes_x (n_nodes,) [m] before each block and after the last, and
-    the summary of the last VTI run."""
+    the summary of the last VTI run (and of the other vehicle types' of a mix)."""
 
     blocks: list[loop.Block]
     traffic: traffic.Traffic
@@ -35,6 +35,8 @@ class SettleResult:
     sleeper_x: np.ndarray
     last: RunSummary
     law: str
+    #: a traffic mix: the last block's runs of the other vehicle types (None: one type)
+    last_types: TrafficRuns | None = None
 
 
 def settled_state(track, fac: banded.BandedCholesky, settlement: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -177,6 +179,7 @@ def settle(sc: Scenario, prep: Prepared, text: str,
         last["summary"] = summary
         load = axle_of(summary)
         others = [_type_ends(s_, p_, prof, d_force, None, steps) for s_, p_ in types.runs] if types else []
+        last["others"] = tuple(o[0] for o in others)
         # only the ends every wheelset (of every vehicle type) passed fully settle: the
         # others saw part of a passage
         keep = np.logical_and.reduce([summary.loaded_ends()] + [o[0].loaded_ends() for o in others])
@@ -207,5 +210,6 @@ def settle(sc: Scenario, prep: Prepared, text: str,
         tamp_residual=lt.tamping.residual if lt.tamping else 0.2)
     blocks = loop.run_loop(settings, 2 * track.sleeper_x.size, vti, progress)
     profiles.append(settled_state(track, fac, blocks[-1].settlement)[0])
+    runs = TrafficRuns(types.names, types.of_item, last["others"]) if types is not None else None
     return SettleResult(blocks, tr_, track.nodes_x, np.array(profiles), track.sleeper_x, last["summary"],
-                        driver.label)
+                        driver.label, runs)

@@ -165,7 +165,7 @@ def laws_and_traffic(result_file: Path, summary, laws: list[str] | None, case: s
     text = hdf5.scenario_text(result_file, case, command) if command else hdf5.scenario_text(result_file, case)
     kind = hdf5.kind_of(result_file)
     runs = None
-    if kind == hdf5.FORMAT:
+    if kind in (hdf5.FORMAT, hdf5.SETTLE_FORMAT):
         runs = hdf5.read_traffic(result_file, command)
     elif kind == hdf5.STUDY_FORMAT and case is not None:
         from vtirun.io import study

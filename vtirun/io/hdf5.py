@@ -285,7 +285,8 @@ def write_settle(res, scenario_yaml: str, path: str | os.PathLike) -> Path:
     /blocks/settlement (n_b, n_s, 2) m after each block; /blocks/increment (n_b, n_s, 2) m;
     /blocks/outputs/<name> (n_b,); /profiles (n_b + 1, 2, n_nodes) m rail-top level
     before each block and after the last, at /nodes_x (n_nodes,) m; and the
-    summary groups of the last block's VTI run, as in a run file.
+    summary groups of the last block's VTI run, as in a run file; for a traffic mix
+    /traffic, the last block's runs of the other vehicle types (:func:`write_traffic`).
     """
     tr = res.traffic
 
@@ -309,6 +310,8 @@ def write_settle(res, scenario_yaml: str, path: str | os.PathLike) -> Path:
         _put(f, "profiles", res.profiles, "m")
         _put(f, "nodes_x", res.nodes_x, "m")
         write_summary(f, res.last)
+        if getattr(res, "last_types", None) is not None:
+            write_traffic(f, res.last_types)
 
     return atomic_write(path, fill)
 

@@ -224,8 +224,8 @@ def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) ->
         return combine(block.traffic, axle_load(summary))
     if runs is None:
         raise InputError(f"{name}: settlement.traffic names vehicles of its own, and this file does not hold their "
-                         "runs (`vtirun simulate` and `vtirun sweep` store them; a settle file holds only the "
-                         "modelled vehicle's last run): the settlement of the mix is not available from it")
+                         "runs (`vtirun simulate`, `vtirun sweep` and `vtirun settle` store them; this file was "
+                         "written before they did): the settlement of the mix is not available from it")
     mix = mix_traffic(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
     return MixRuns(mix.passes_per_day, mix.tonnes_per_day, mix.parts, mix.names, runs.summaries)
 
