@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import warnings
 from dataclasses import dataclass, replace
-from typing import Callable
+from typing import Any, Callable
 
 import numpy as np
 
@@ -168,7 +168,8 @@ def settle(sc: Scenario, prep: Prepared, text: str,
                           [axle] + [float(np.mean(p.problem.vehicle.axle_loads)) for _, p in types.runs])
     track = p0.track
     fac = banded.factorize(track.stiffness)
-    profiles, last = [], {}
+    profiles: list[np.ndarray] = []
+    last: dict[str, Any] = {}  # the last block's summary, and the other vehicle types'
     fresh: list[np.ndarray] = []  # the fresh track's static ballast force per end, from the first block
     warned: set[int] = set()
 
