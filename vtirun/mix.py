@@ -50,6 +50,8 @@ def vehicle_types(sc: Scenario, vehicles: list[Vehicle | None]) -> VehicleTypes:
             label = item.name or (item.vehicle if isinstance(item.vehicle, str) else f"vehicle {len(found) - 1}")
             names.append(label)
         of_item.append(found.index(key))
+    # the modelled type takes the name of the first item of it that has one
+    names[0] = next((it.name for it, k in zip(items, of_item) if k == 0 and it.name), names[0])
     typed = [sc.vehicle] + [next(v for v in vehicles if v is not None and _key(v) == k) for k in found[1:]]
     return VehicleTypes(tuple(typed), tuple(names), tuple(of_item))
 
