@@ -134,6 +134,11 @@ def test_long_term_loop_with_a_mix(tmp_path):
     fresh = _rates(_simulate(_mix(tmp_path, sc["settlement"]["traffic"], "fresh.yaml")), "guerin")
     ok = np.isfinite(fresh["per_mgt"])
     np.testing.assert_allclose(got[ok], fresh["per_mgt"][ok], rtol=1e-9)
+    # the other type on a worker while the modelled one runs here: the same blocks
+    res = runner.invoke(app, ["settle", str(path), "-o", str(tmp_path / "settle2.h5"), "-j", "2"])
+    assert res.exit_code == 0, res.output
+    np.testing.assert_array_equal(hdf5.datasets(tmp_path / "settle2.h5", ["blocks"])["blocks/settlement"],
+                                  hdf5.datasets(out, ["blocks"])["blocks/settlement"])
     # the last block's rates on the settled track combine the last runs of both types
     res = runner.invoke(app, ["table", "settlement", str(out), "--table", "rates"])
     assert res.exit_code == 0, res.output

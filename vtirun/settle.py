@@ -129,6 +129,20 @@ def _type_ends(sc: Scenario, prep: Prepared, prof: np.ndarray, d_force: np.ndarr
     return summary, ends
 
 
+def _start_types(runs, prof: np.ndarray, d_force: np.ndarray, jobs: int):
+    """The other vehicle types' runs on the settled track (see :func:`_type_ends`): started
+    on ``jobs`` loky workers (they run while the caller runs the modelled vehicle), or,
+    with one job, run when the returned iterable is consumed."""
+    if not runs:
+        return []
+    if jobs <= 1:
+        return (_type_ends(s_, p_, prof, d_force, None, None) for s_, p_ in runs)
+    from joblib import Parallel, delayed
+
+    par = Parallel(n_jobs=min(jobs, len(runs)), backend="loky", inner_max_num_threads=1, return_as="generator")
+    return par(delayed(_type_ends)(s_, p_, prof, d_force, None, None) for s_, p_ in runs)
+
+
 def _mix_increment(driver: rates.LawUse, loaded: list[dict], loads: list[float], shares: np.ndarray, keep):
     """increment(N, dN) -> (n_e,) [m] of the traffic (one vehicle type, or a mix): each
     type carries ``shares`` of the N axle passes; S(N + dN) - S(N) of the combined
@@ -146,12 +160,14 @@ def _mix_increment(driver: rates.LawUse, loaded: list[dict], loads: list[float],
 
 def settle(sc: Scenario, prep: Prepared, text: str,
            progress: Callable[[float, float], None] | None = None,
-           steps: Callable[[int, int], None] | None = None, types: MixTypes | None = None) -> SettleResult:
+           steps: Callable[[int, int], None] | None = None, types: MixTypes | None = None,
+           jobs: int = 1) -> SettleResult:
     """Run the long-term loop of the scenario's settlement block (validated by prepare).
     progress(passes, target) after each block; steps(done, total) during each block's
     VTI run, in time steps. With ``types`` (a traffic mix) every block runs each vehicle
-    type on the settled track, one after the other, and settles the ends all of them
-    passed fully by the mix's combined settlement."""
+    type on the settled track (the other types on ``jobs`` loky workers while this
+    process runs the modelled one; ``jobs`` 1: one after the other) and settles the ends
+    all of them passed fully by the mix's combined settlement."""
     assert sc.settlement is not None
     block, lt = sc.settlement, sc.settlement.long_term
     driver = rates.resolve(block.laws[:1])[0]
@@ -176,10 +192,11 @@ def settle(sc: Scenario, prep: Prepared, text: str,
     def vti(settlement: np.ndarray):
         prof, d_force = settled_state(track, fac, settlement)
         profiles.append(prof)
+        pending = _start_types(types.runs if types else (), prof, d_force, jobs)
         summary, ends = _type_ends(sc, prep, prof, d_force, text, steps)
         last["summary"] = summary
         load = axle_of(summary)
-        others = [_type_ends(s_, p_, prof, d_force, None, steps) for s_, p_ in types.runs] if types else []
+        others = list(pending)
         last["others"] = tuple(o[0] for o in others)
         # only the ends every wheelset (of every vehicle type) passed fully settle: the
         # others saw part of a passage

@@ -185,6 +185,8 @@ def sweep(
 def settle(
     scenario: ScenarioPath,
     output: Annotated[Path, typer.Option("-o", "--output", help="HDF5 settlement file", dir_okay=False)],
+    jobs: Annotated[int, typer.Option("-j", "--jobs", min=1, help="parallel worker processes for the other "
+                                      "vehicle types of a traffic mix, each block")] = 1,
 ):
     """Long-term settlement: VTI runs and settlement blocks until the target tonnage or time."""
     from vtirun.cli.progress import Bar, SettleProgress
@@ -210,7 +212,7 @@ def settle(
             types = MixTypes(found.names, found.of_item, prepared_types(sc, found, scenario.parent, str(scenario)))
         loop = SettleProgress(bar, growth)
         try:
-            res = run_settle(sc, prep, text, progress=loop.block_done, steps=loop.steps, types=types)
+            res = run_settle(sc, prep, text, progress=loop.block_done, steps=loop.steps, types=types, jobs=jobs)
         except (RuntimeError, ContactFailure) as exc:
             fail(f"{scenario}: {exc}", code=1)
         bar.phase("writing")
