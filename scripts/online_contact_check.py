@@ -36,7 +36,7 @@ def main() -> int:
     ap.add_argument("scenario", nargs="?", default=str(ROOT / "configs" / "uk_crossing_facing.yaml"))
     ap.add_argument("--online-range", type=float, default=0.5, help="[m] online search before/after the transfer")
     ap.add_argument("--lateral-range", type=float, default=8.0, help="[mm] the tables' lateral range (both runs)")
-    ap.add_argument("--window", type=float, default=0.3, help="[m] compared around each wheel's largest force")
+    ap.add_argument("--window", type=float, default=0.3, help="[m] compared around each wheel's transfer")
     args = ap.parse_args()
     d0 = yaml.safe_load(Path(args.scenario).read_text())
     d0.pop("settlement", None)
@@ -61,7 +61,7 @@ def main() -> int:
               "seconds": {k: round(v, 1) for k, v in seconds.items()}, "wheels": {}}
     for w in np.flatnonzero(r_on.wheel_rail == side):
         x, y = r_on.wheel_x[:, w], r_on.contact["wheelset_y"][:, w]
-        at = np.abs(x - x[np.argmax(r_on.contact_force[:, w])]) < args.window
+        at = np.abs(x - r_on.impact_x[np.flatnonzero(r_on.impact_wheel == w)[0]]) < args.window
         on = tt.sample(c_on.packed, c_on.x_tab, c_on.y_start, c_on.y_step, c_on.nominal_radius, x[at], y[at])
         tab = tt.sample(c_tab.packed, c_tab.x_tab, c_tab.y_start, c_tab.y_step, c_tab.nominal_radius, x[at], y[at])
         diff = np.abs(tab - on)[:, :, side]

@@ -48,7 +48,7 @@ def _check(out, window: float):
     wheels = np.flatnonzero(np.arange(r_on.contact_force.shape[1]) % 2 == side)
     for w in wheels:
         x, y = r_on.wheel_x[:, w], r_on.contact["wheelset_y"][:, w]
-        at = np.abs(x - x[np.argmax(r_on.contact_force[:, w])]) < window
+        at = np.abs(x - r_on.impact_x[np.flatnonzero(r_on.impact_wheel == w)[0]]) < window
         on = tt.sample(c_on.packed, c_on.x_tab, c_on.y_start, c_on.y_step, c_on.nominal_radius, x[at], y[at])
         tab = tt.sample(c_tab.packed, c_tab.x_tab, c_tab.y_start, c_tab.y_step, c_tab.nominal_radius, x[at], y[at])
         gap = np.abs(tab[:, tt.GAP, side] - on[:, tt.GAP, side])
