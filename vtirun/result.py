@@ -14,11 +14,12 @@ UNITS = {
     "time": "s", "wheel_x": "m", "contact_force": "N", "contact_force_filtered": "N",
     "wheel_z": "m", "rail_z": "m", "irregularity": "m", "static_wheel_load": "N",
     "wheel_rail": "", "wheel_set": "", "sleeper_x": "m",
-    "time_hist": "s", "end_z": "m", "ballast_force": "N", "pad_force": "N",
+    "time_hist": "s", "end_z": "m", "ballast_force": "N", "pad_force": "N", "baseplate_pad_force": "N",
     "impact_wheel": "", "impact_x": "m", "p1": "N", "t_p1": "s", "p2": "N", "t_p2": "s",
     "max_displacement": "m", "max_velocity": "m/s", "max_acceleration": "m/s^2",
     "max_ballast_force": "N", "max_ballast_energy": "J", "dissipated_energy": "J",
-    "pad_force_max": "N", "iterations": "", "max_raw": "N", "max_filtered": "N", "min_filtered": "N",
+    "pad_force_max": "N", "baseplate_pad_force_max": "N", "iterations": "", "max_raw": "N", "max_filtered": "N",
+    "min_filtered": "N",
     "static_ballast_force": "N", "trackbed_stiffness": "N/m", "max_ballast_power": "W",
     # trackbed springs and beam bearers
     "sleeper": "", "side": "", "y": "m", "nonlinear": "", "gap": "m", "preload": "N",
@@ -63,6 +64,9 @@ class RunSummary:
     #: per trackbed spring (n_sup,): sleeper, side (0 left, 1 right), y, nonlinear,
     #: gap, preload, envelopes, lift-offs, gap closures, first closure time (NaN: none)
     supports: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
+    #: indirect fixings: the baseplate pads' largest force per seat (2 n_s,) [N], NaN at a
+    #: direct fixing; None without baseplates (pad_force_max is the rail pads')
+    baseplate_pad_force_max: np.ndarray | None = field(default=None, kw_only=True)
     #: beam bearers: per node (n_bn,) node_sleeper, node_y, max/min_deflection; per
     #: element (n_be,) element_sleeper, element_y, max/min_moment, max/min_stress
     bearers: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
@@ -126,6 +130,9 @@ class Result(RunSummary):
     pad_force: np.ndarray
     iterations: np.ndarray
     timing: dict[str, float] = field(default_factory=dict)
+    #: the baseplate pads' force histories (n_h, 2 n_s) [N], NaN at a direct fixing; None
+    #: without baseplates
+    baseplate_pad_force: np.ndarray | None = field(default=None, kw_only=True)
     #: 3-D contact histories by name, (n_t, n_w) each (see solver.contact3d.OUTPUTS), or None
     contact: dict[str, np.ndarray] | None = field(default=None, kw_only=True)
 

@@ -1,4 +1,4 @@
-"""Scenario -> track model: sleepers, bearers, rail sections, pads, trackbed springs and voids."""
+"""Scenario -> track model: sleepers, bearers, rail sections, pads, baseplates, trackbed springs and voids."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ import numpy as np
 
 from vtirun.build.checker import Checker
 from vtirun.config import schema
-from vtirun.model import bearer, rails, track
+from vtirun.model import bearer, fixing, rails, track
 
 RAIL = {"left": track.LEFT, "right": track.RIGHT}
 
@@ -124,6 +124,37 @@ def _voids(t: schema.Track, n: int, check: Checker):
     return gap, np.full((n, 2), t.trackbed.tensionless)
 
 
+def _baseplates(t: schema.Track, xs: np.ndarray, lateral: bool, check: Checker) -> fixing.Baseplates | None:
+    """The indirect fixings of ``track.baseplates`` at the sleepers xs (n_s,), or None."""
+    b = t.baseplates
+    if b is None:
+        return None
+    p = ("track", "baseplates")
+    n = xs.size
+    chosen = np.arange(n) if b.sleepers is None else np.asarray(b.sleepers, np.int64)
+    missing = chosen[chosen >= n]
+    if missing.size:
+        check.add(p + ("sleepers",), f"sleeper {missing[0]} does not exist (the track has sleepers 0 to {n - 1})")
+        return None
+    mass = _along(b.mass, xs, p + ("mass",), check)
+    roll = (mass * b.width**2 / 12 if b.roll_inertia is None
+            else _along(b.roll_inertia, xs, p + ("roll_inertia",), check))
+    k = _along(b.pad.vertical_stiffness, xs, p + ("pad", "vertical_stiffness"), check)
+    c = _damping(b.pad.damping, k, xs, p + ("pad", "damping"), check)
+    lat_k = lat_c = np.zeros(n)
+    if lateral:
+        if b.pad.lateral_stiffness is None:
+            check.add(p + ("pad", "lateral_stiffness"), "the profile contact (contact.model: profiles) needs the "
+                      "baseplate pads' lateral stiffness")
+        else:
+            lat_k = _along(b.pad.lateral_stiffness, xs, p + ("pad", "lateral_stiffness"), check)
+        lat_c = _along(b.pad.lateral_damping, xs, p + ("pad", "lateral_damping"), check)
+    sides = np.array([RAIL[r] for r in b.rails])
+    sl, side = np.repeat(chosen, sides.size), np.tile(sides, chosen.size)
+    return fixing.baseplates(sl, side, mass=mass[sl], roll_inertia=roll[sl], k=k[sl], c=c[sl], width=b.width,
+                             lateral_k=lat_k[sl], lateral_c=lat_c[sl])
+
+
 def build_track(t: schema.Track, elements_per_bay: int, check: Checker,
                 lateral: bool = False) -> tuple[track.TrackModel, rails.RailSection]:
     p = ("track",)
@@ -165,12 +196,13 @@ def build_track(t: schema.Track, elements_per_bay: int, check: Checker,
             lat = {"pad_k": np.full((n, 2), t.pads.lateral_stiffness), "pad_c": np.full((n, 2), t.pads.lateral_damping),
                    "bed_k": _along(t.trackbed.lateral.stiffness, xs, lp + ("stiffness",), check),
                    "bed_c": _along(t.trackbed.lateral.damping, xs, lp + ("damping",), check)}
+    plates = _baseplates(t, xs, lateral, check)
     check.raise_if_any()
     base, sections = _rail_sections(t)
     model = track.assemble(
         xs, sections, gauge=t.gauge, sleeper_mass=mass, sleeper_roll_inertia=roll, support_offset=offset,
         pad_k=pad_k, pad_c=pad_c, bed_k=bed_k, bed_c=bed_c, bearers=bearers, adjacent=adjacent,
-        gap=gap, tensionless=tensionless, lateral=lat,
+        gap=gap, tensionless=tensionless, lateral=lat, baseplates=plates,
         rayleigh=t.rail_damping.coefficients() if t.rail_damping else (0.0, 0.0),
         elements_per_bay=elements_per_bay, boundary=t.boundary)
     return model, base

@@ -150,6 +150,8 @@ def along_track(unit: str, description: str, allow_zero: bool = False):
 
 Stiffness = along_track("N/m", "stiffness")
 Viscous = along_track("N*s/m", "viscous damping", allow_zero=True)
+BaseplateMass = along_track("kg", "baseplate mass")
+RollInertia = along_track("kg*m^2", "roll inertia")
 
 
 class LossFactor(Strict):
@@ -313,10 +315,47 @@ class Sleepers(Strict):
 
 
 class Pads(Strict):
+    """The rail pads: between the rail and the sleeper's rail seat (direct fixing) or,
+    where track.baseplates puts one, the baseplate (indirect fixing)."""
+
     vertical_stiffness: Q("N/m", gt=0)
     lateral_stiffness: Q("N/m", gt=0) | None = Field(None, description="needed by the profile contact")
     damping: Damping
     lateral_damping: Q("N*s/m", ge=0) = 0.0
+
+
+class BaseplatePad(Strict):
+    """The resilient pad between a baseplate and the sleeper's rail seat."""
+
+    vertical_stiffness: Stiffness
+    damping: Damping
+    lateral_stiffness: Stiffness | None = Field(None, description="needed by the profile contact")
+    lateral_damping: Viscous = Field(0.0, validate_default=True)  # validated: the shorthand 0.0 becomes a value
+
+
+class Baseplates(Strict):
+    """Indirect fixing: rail -> rail pad (track.pads) -> baseplate -> baseplate pad ->
+    sleeper or bearer, at the rail seats of the listed sleepers (default: all); the
+    other seats keep the direct fixing. The baseplate is a rigid body: it bounces,
+    rolls with the seat's roll (and moves sideways in the 3-D model). Its pad lies
+    evenly over ``width``, so its roll stiffness is vertical_stiffness * width^2 / 12."""
+
+    mass: BaseplateMass
+    roll_inertia: RollInertia | None = Field(None, description="[kg*m^2] default: mass * width^2 / 12 (a thin plate)")
+    width: Q("m", gt=0, description="across the track, over which the baseplate pad carries it") = 0.35
+    pad: BaseplatePad
+    sleepers: list[Annotated[int, Field(ge=0, le=BIG_INT)]] | None = Field(
+        None, description="indices of the sleepers with baseplates, 0 at the first sleeper; default: all")
+    rails: list[Literal["left", "right"]] = Field(["left", "right"], min_length=1)
+
+    @model_validator(mode="after")
+    def _distinct(self):
+        if self.sleepers is not None and len(set(self.sleepers)) != len(self.sleepers):
+            twice = sorted({s for s in self.sleepers if self.sleepers.count(s) > 1})
+            raise ValueError(f"sleeper {twice[0]} is listed twice")
+        if len(set(self.rails)) != len(self.rails):
+            raise ValueError("a rail is listed twice")
+        return self
 
 
 class LateralTrackbed(Strict):
@@ -403,6 +442,8 @@ class Track(Strict):
     six_foot_side: Literal["left", "right"] = "right"
     sleepers: Sleepers
     pads: Pads
+    baseplates: Baseplates | None = Field(None, description="indirect fixing; omitted: direct fixing (the rail pad "
+                                          "on the sleeper's rail seat)")
     trackbed: Trackbed
     rail_damping: RailDamping | None = None
     boundary: Literal["free", "pinned", "clamped"] = "free"

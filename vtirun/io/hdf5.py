@@ -20,7 +20,8 @@ Layout (every dataset has a ``unit`` attribute; ``""`` for counts and indices)::
     /summary/sleeper_ends/{max_displacement, max_velocity, max_acceleration,
         max_ballast_force, max_ballast_energy, dissipated_energy, max_ballast_power,
         static_ballast_force, trackbed_stiffness}  (n_s, 2) [left, right]
-    /summary/pad_force_max (n_s, 2) N
+    /summary/pad_force_max (n_s, 2) N           the rail pads'
+    /summary/baseplate_pad_force_max (n_s, 2) N indirect fixings only; NaN at a direct fixing
     /summary/supports/{sleeper, side, y, nonlinear, gap, preload, max_compression,
         min_compression, max_force, min_force, lift_offs, gap_closures,
         first_closure_time}  (n_sup,) one row per trackbed spring (forces relative to rest)
@@ -36,6 +37,7 @@ Layout (every dataset has a ``unit`` attribute; ``""`` for counts and indices)::
                       min_stress}  (n_be,)    beam bearers only
     /histories/time        (n_h,) s            every `decimation` steps
     /histories/end_displacement, ballast_force, pad_force  (n_h, n_s, 2)
+    /histories/baseplate_pad_force (n_h, n_s, 2) N  indirect fixings only; NaN at a direct fixing
     /diagnostics/iterations (n_t,)             Newton iterations per step; attrs: timings
 
 The file is written under a temporary name in the target folder and renamed
@@ -109,6 +111,8 @@ def write_summary(root: h5py.Group, s: RunSummary):
     for name, arr in s.envelopes.items():
         _put(ge, name, _pairs(arr), UNITS[name])
     _put(g, "pad_force_max", _pairs(s.pad_force_max), "N")
+    if s.baseplate_pad_force_max is not None:
+        _put(g, "baseplate_pad_force_max", _pairs(s.baseplate_pad_force_max), UNITS["baseplate_pad_force_max"])
     for name in ("lead_in", "lead_in_time", "loaded_span"):
         _put(g, name, getattr(s, name), UNITS[name])
     for group, data in (("supports", s.supports), ("bearers", s.bearers), ("contact", s.contact_summary)):
@@ -124,6 +128,8 @@ def write_histories(root: h5py.Group, result: Result, decimation: int = 1):
     _put(h, "time", result.time_hist, "s")
     for name, attr in HISTORIES.items():
         _put(h, name, _pairs(getattr(result, attr)), UNITS[attr])
+    if result.baseplate_pad_force is not None:
+        _put(h, "baseplate_pad_force", _pairs(result.baseplate_pad_force), UNITS["baseplate_pad_force"])
     if decimation > 1:
         _put(h, "wheel_time", result.time[::decimation], "s")
         _put(h, "contact_force", result.contact_force[::decimation], "N")
@@ -210,6 +216,7 @@ def read_summary(root: h5py.Group) -> RunSummary:
         filter_cutoff=float(root.attrs["filter_cutoff"]), sleeper_x=root["sleepers/x"][()],
         envelopes={k: _flat(v[()]) for k, v in s["sleeper_ends"].items()},
         pad_force_max=_flat(s["pad_force_max"][()]),
+        baseplate_pad_force_max=_flat(s["baseplate_pad_force_max"][()]) if "baseplate_pad_force_max" in s else None,
         supports={k: v[()] for k, v in s["supports"].items()} if "supports" in s else None,
         bearers={k: v[()] for k, v in s["bearers"].items()} if "bearers" in s else None,
         contact_summary={k: v[()] for k, v in s["contact"].items()} if "contact" in s else None,
@@ -232,6 +239,9 @@ def read(path: str | os.PathLike, command: str | None = None) -> Result:
             six_foot_side=s.six_foot_side, filter_cutoff=s.filter_cutoff, time=f["time"][()],
             sleeper_x=s.sleeper_x, impact_wheel=s.impact_wheel, impact_x=s.impact_x, p1=s.p1, t_p1=s.t_p1,
             p2=s.p2, t_p2=s.t_p2, envelopes=s.envelopes, pad_force_max=s.pad_force_max,
+            baseplate_pad_force_max=s.baseplate_pad_force_max,
+            baseplate_pad_force=(_flat(f["histories/baseplate_pad_force"][()])
+                                 if "histories/baseplate_pad_force" in f else None),
             supports=s.supports, bearers=s.bearers, contact_summary=s.contact_summary,
             lead_in=s.lead_in, lead_in_time=s.lead_in_time, loaded_span=s.loaded_span,
             contact={k: v[()] for k, v in f["wheels/contact"].items()} if "wheels/contact" in f else None,
@@ -701,6 +711,7 @@ def check_summary(root: h5py.Group, kind: str | None = None) -> Layout:
     c.index("summary/impacts/wheel", "n_w")
     ends = c.members("summary/sleeper_ends", ("n_s", 2), required=SLEEPER_ENDS)
     c.dataset("summary/pad_force_max", ("n_s", 2))
+    c.dataset("summary/baseplate_pad_force_max", ("n_s", 2), optional=True)  # NaN at a direct fixing
     # the inputs of settlement laws and fits: a run is never written with non-finite ones
     for name in ["sleepers/x", "summary/wheels/static_load", "summary/pad_force_max",
                  *(f"summary/sleeper_ends/{m}" for m in sorted(ends))]:
@@ -738,4 +749,5 @@ def _check_run(f: h5py.File, s: RunSummary):
     c.dataset("histories/time", ("n_h",))
     for name in HISTORIES:
         c.dataset(f"histories/{name}", ("n_h", "n_s", 2))
+    c.dataset("histories/baseplate_pad_force", ("n_h", "n_s", 2), optional=True)
     c.dataset("diagnostics/iterations", ("n_t",))

@@ -13,7 +13,9 @@ boundary have the index -1, so that adding them later only switches them on.
 
 A sleeper is rigid (bounce and roll) or a beam bearer: a Timoshenko beam
 across the track whose nodes own a deflection and a rotation dz/dy (§6.2, §6.5).
-Rail pads connect each rail node at a sleeper to the sleeper's rail seat.
+Rail pads connect each rail node at a sleeper to the sleeper's rail seat (direct
+fixing) or to a baseplate on a baseplate pad on the seat (indirect fixing,
+:mod:`vtirun.model.fixing`); a baseplate owns z, y and roll like a rigid sleeper.
 Trackbed spring-dampers connect the sleeper to the rigid ground: on a rigid
 sleeper one per end at lateral offset +-a (a the support offset); on a beam
 bearer one per node, each carrying its share of the end's stiffness.
@@ -21,12 +23,12 @@ bearer one per node, each carrying its share of the end's stiffness.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.sparse as sp
 
-from vtirun.model import beam
+from vtirun.model import beam, fixing
 
 Z, Y, PHI, THETA = 0, 1, 2, 3
 ROLL = 2
@@ -118,6 +120,8 @@ class TrackModel:
     sleeper end (the sum over its springs). Matrices are CSR of shape
     (ndof, ndof) in [kg], [N*s/m], [N/m] (and the matching rotational units).
     bearer_element_stress (n_be,) [1/m^3]: extreme-fibre stress per bending moment.
+    baseplates: the indirect fixings (none: every seat direct), baseplate_dof (n_b, 3)
+    the z, y and roll DOFs of each (-1 where not modelled).
     """
 
     nodes_x: np.ndarray
@@ -141,6 +145,8 @@ class TrackModel:
     mass: sp.csr_matrix
     damping: sp.csr_matrix
     stiffness: sp.csr_matrix
+    baseplates: fixing.Baseplates = field(default_factory=fixing.none)
+    baseplate_dof: np.ndarray = field(default_factory=lambda: np.zeros((0, 3), np.int64))
 
     @property
     def ndof(self) -> int:
@@ -210,12 +216,37 @@ class TrackModel:
         return padded_rows(rows)
 
     def pad_map(self) -> tuple[np.ndarray, np.ndarray]:
-        """Observation rows (2 n_s, 3) of the pad compressions z_rail - z_seat, ordered
-        [sleeper 0 left, sleeper 0 right, sleeper 1 left, ...]."""
+        """Observation rows (2 n_s, 3) of the rail pad compressions z_rail - z_seat (z_rail
+        - z_baseplate on an indirect fixing), ordered [sleeper 0 left, sleeper 0 right,
+        sleeper 1 left, ...]."""
         rail_z = self.rail_dof[:, self.sleeper_node, Z].T.reshape(-1)
-        seat_idx, seat_coef = _seat_points(self.sleeper_dof, self.bearer_dof, self.bearer_sleeper, self.bearer_y,
-                                           self.seat_y)
+        seat_idx, seat_coef = fixing.on_rail_pads(self._seats(), self.baseplates, self.baseplate_dof[:, Z])
         return np.column_stack([rail_z, seat_idx]), np.column_stack([np.ones(rail_z.size), -seat_coef])
+
+    def _seats(self) -> tuple[np.ndarray, np.ndarray]:
+        return _seat_points(self.sleeper_dof, self.bearer_dof, self.bearer_sleeper, self.bearer_y, self.seat_y)
+
+    def pad_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """Every vertical pad the step kernel observes: DOF indices and coefficients
+        (n_p, 3) of its compression, stiffness [N/m] and damping [N*s/m] (n_p,). The
+        rail pads (2 n_s, as :meth:`pad_map`), then the baseplate pads (n_b, in the
+        order of ``baseplates``): z_baseplate - z_seat."""
+        idx, coef = self.pad_map()
+        bp = self.baseplates
+        if not bp.size:
+            return idx, coef, self.pad_k.ravel().copy(), self.pad_c.ravel().copy()
+        b_idx, b_coef = fixing.pad_rows(bp, self.baseplate_dof[:, Z], self._seats())
+        return (np.concatenate([idx, b_idx]), np.concatenate([coef, b_coef]),
+                np.concatenate([self.pad_k.ravel(), bp.k]), np.concatenate([self.pad_c.ravel(), bp.c]))
+
+    @property
+    def fixing_stiffness(self) -> np.ndarray:
+        """(n_s, 2) [N/m] static stiffness between the rail and the seat: the rail pad's,
+        in series with the baseplate pad's on an indirect fixing."""
+        k = self.pad_k.copy()
+        bp = self.baseplates
+        k.reshape(-1)[bp.seat] = fixing.series(k.reshape(-1)[bp.seat], bp.k)
+        return k
 
     def bearer_observations(self) -> tuple[np.ndarray, np.ndarray]:
         """Rows (n_bn + 2 n_be, 4) of the beam bearers' node deflections [m], then their
@@ -237,7 +268,8 @@ class TrackModel:
         """(ndof,): 1 on every vertical translation DOF, else 0; g M times it is the
         track's own weight as a consistent load."""
         r = np.zeros(self.ndof)
-        for d in (self.rail_dof[:, :, Z].ravel(), self.sleeper_dof[:, Z], self.bearer_dof[:, 0]):
+        for d in (self.rail_dof[:, :, Z].ravel(), self.sleeper_dof[:, Z], self.bearer_dof[:, 0],
+                  self.baseplate_dof[:, Z]):
             r[d[d >= 0]] = 1.0
         return r
 
@@ -299,19 +331,22 @@ def mesh(sleeper_x: np.ndarray, elements_per_bay: int, overhang_elements: int) -
 
 def number_dofs(n_nodes: int, sleeper_node: np.ndarray, rail_components, sleeper_components,
                 constrained: list[tuple[int, int]], rigid: np.ndarray | None = None,
-                bearer_sleeper: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+                bearer_sleeper: np.ndarray | None = None, baseplate_seat: np.ndarray | None = None):
     """Global DOF numbers ordered along the track (which keeps the matrices banded).
 
     ``rail_components`` / ``sleeper_components``: the active component indices of
-    the rails and of the rigid sleepers (``rigid`` (n_s,) bool, default all);
+    the rails and of the rigid sleepers (``rigid`` (n_s,) bool, default all), which
+    the baseplates (at the seats ``baseplate_seat`` (n_b,), 2 sleeper + side) own too;
     ``constrained``: (node, component) pairs fixed on both rails;
     ``bearer_sleeper`` (n_bn,): the sleeper of each beam-bearer node, in
     increasing lateral position per sleeper; each gets a deflection and a rotation.
-    Returns rail_dof (2, n_nodes, 4), sleeper_dof (n_s, 3), bearer_dof (n_bn, 2), ndof.
+    Returns rail_dof (2, n_nodes, 4), sleeper_dof (n_s, 3), bearer_dof (n_bn, 2),
+    baseplate_dof (n_b, 3), ndof.
     """
     n_s = sleeper_node.size
     rigid = np.ones(n_s, bool) if rigid is None else np.asarray(rigid, bool)
     bearer_sleeper = np.zeros(0, np.int64) if bearer_sleeper is None else np.asarray(bearer_sleeper, np.int64)
+    seat = np.zeros(0, np.int64) if baseplate_seat is None else np.asarray(baseplate_seat, np.int64)
     rail_active = np.zeros((2, n_nodes, 4), bool)
     rail_active[:, :, list(rail_components)] = True
     for node, comp in constrained:
@@ -320,23 +355,30 @@ def number_dofs(n_nodes: int, sleeper_node: np.ndarray, rail_components, sleeper
     sleeper_active[np.ix_(rigid, list(sleeper_components))] = True
     if Y in sleeper_components:
         sleeper_active[:, Y] = True  # a beam bearer moves sideways as one body
-    # sort key: position along the track first, then rail / sleeper / bearer node and component
+    plate_active = np.zeros((seat.size, 3), bool)
+    plate_active[:, list(sleeper_components)] = True
+    # sort key: position along the track first, then rail / baseplate / sleeper / bearer
+    # node and component (without baseplates the order of before they existed)
     slot = 1 << 16
     rail_key = (np.arange(n_nodes)[None, :, None] * slot + np.arange(2)[:, None, None] * 4
                 + np.arange(4)[None, None, :])
-    sleeper_key = sleeper_node[:, None] * slot + 8 + np.arange(3)[None, :]
+    plate_key = sleeper_node[seat // 2][:, None] * slot + 8 + 3 * (seat % 2)[:, None] + np.arange(3)[None, :]
+    sleeper_key = sleeper_node[:, None] * slot + 16 + np.arange(3)[None, :]
     rank = np.arange(bearer_sleeper.size) - np.searchsorted(bearer_sleeper, bearer_sleeper)
-    bearer_key = (sleeper_node[bearer_sleeper][:, None] * slot + 16 + 2 * rank[:, None] + np.arange(2)[None, :])
-    keys = np.concatenate([rail_key[rail_active], sleeper_key[sleeper_active], bearer_key.ravel()])
+    bearer_key = (sleeper_node[bearer_sleeper][:, None] * slot + 24 + 2 * rank[:, None] + np.arange(2)[None, :])
+    keys = np.concatenate([rail_key[rail_active], sleeper_key[sleeper_active], bearer_key.ravel(),
+                           plate_key[plate_active]])
     order = np.empty(keys.size, np.int64)
     order[np.argsort(keys, kind="stable")] = np.arange(keys.size)
     rail_dof = -np.ones((2, n_nodes, 4), np.int64)
     sleeper_dof = -np.ones((n_s, 3), np.int64)
-    n_rail, n_sl = int(rail_active.sum()), int(sleeper_active.sum())
+    plate_dof = -np.ones((seat.size, 3), np.int64)
+    n_rail, n_sl, n_bn = int(rail_active.sum()), int(sleeper_active.sum()), bearer_key.size
     rail_dof[rail_active] = order[:n_rail]
     sleeper_dof[sleeper_active] = order[n_rail:n_rail + n_sl]
-    bearer_dof = order[n_rail + n_sl:].reshape(-1, 2)
-    return rail_dof, sleeper_dof, bearer_dof, keys.size
+    bearer_dof = order[n_rail + n_sl:n_rail + n_sl + n_bn].reshape(-1, 2)
+    plate_dof[plate_active] = order[n_rail + n_sl + n_bn:]
+    return rail_dof, sleeper_dof, bearer_dof, plate_dof, keys.size
 
 
 def _scatter(idx: np.ndarray, blocks: np.ndarray, ndof: int) -> sp.csr_matrix:
@@ -387,6 +429,7 @@ def assemble(
     gap: np.ndarray | None = None,
     tensionless: np.ndarray | None = None,
     lateral: dict | None = None,
+    baseplates: fixing.Baseplates | None = None,
     rayleigh: tuple[float, float] = (0.0, 0.0),
     elements_per_bay: int = 4,
     overhang_elements: int | None = None,
@@ -406,7 +449,9 @@ def assemble(
     bearer also carries, acting at that point (zero stiffness: none); ``gap``
     (n_s, 2) [m] and ``tensionless`` (n_s, 2) bool per sleeper end; ``lateral``:
     None for the vertical model, else the lateral plane's pad_k, pad_c (n_s, 2)
-    [N/m, N*s/m] per rail seat and bed_k, bed_c (n_s,) per sleeper; rayleigh =
+    [N/m, N*s/m] per rail seat and bed_k, bed_c (n_s,) per sleeper; ``baseplates``:
+    the indirect fixings (None: every seat direct), whose rail pads are pad_k,
+    pad_c (and lateral pad_k, pad_c) of their seats; rayleigh =
     (alpha [1/s], beta [s]) for the rails' own damping (Eq. 5.12); boundary at
     the rail ends: "free", "pinned" (z fixed) or "clamped" (z and slope fixed).
     """
@@ -422,8 +467,9 @@ def assemble(
     beam_of = [s for s in range(n_s) if bearers[s] is not None]
     bearer_sleeper = np.concatenate([np.full(bearers[s].nodes_y.size, s) for s in beam_of] or [np.zeros(0, int)])
     bearer_y = np.concatenate([bearers[s].nodes_y for s in beam_of] or [np.zeros(0)])
-    rail_dof, sleeper_dof, bearer_dof, ndof = _numbering(nodes.size, sleeper_node, boundary, lateral is not None,
-                                                         rigid, bearer_sleeper)
+    bp = fixing.none() if baseplates is None else baseplates
+    rail_dof, sleeper_dof, bearer_dof, bp_dof, ndof = _numbering(nodes.size, sleeper_node, boundary,
+                                                                 lateral is not None, rigid, bearer_sleeper, bp.seat)
     sec = sections_fn(0.5 * (nodes[:-1] + nodes[1:]))
     k_rail, m_rail = _rail_matrices(np.diff(nodes), sec, rail_dof, lateral is not None, ndof)
     b_idx, b_k, b_m, prop = _bearer_elements(bearers, bearer_dof, bearer_sleeper, bearer_y)
@@ -435,12 +481,17 @@ def assemble(
     if lateral is not None:
         m_sleeper = m_sleeper + sp.coo_matrix((sleeper_mass, (sleeper_dof[:, Y], sleeper_dof[:, Y])),
                                               shape=(ndof, ndof)).tocsr()
-        k_lat, c_lat = _lateral_links(lateral, rail_dof, sleeper_dof, sleeper_node, ndof)
+        k_lat, c_lat = _lateral_links(lateral, rail_dof, sleeper_dof, sleeper_node, bp, bp_dof[:, Y], ndof)
     seat_y = np.array([-0.5 * gauge, 0.5 * gauge])
     sup = _supports(sleeper_dof, bearers, bearer_dof, bearer_sleeper, bearer_y, support_offset, bed_k, bed_c,
                     gap, tensionless)
+    seats = _seat_points(sleeper_dof, bearer_dof, bearer_sleeper, bearer_y, seat_y)
     k_pad, c_pad = _pad_links(pad_k, pad_c, rail_dof[:, sleeper_node, Z].T.reshape(-1),
-                              _seat_points(sleeper_dof, bearer_dof, bearer_sleeper, bearer_y, seat_y), ndof)
+                              fixing.on_rail_pads(seats, bp, bp_dof[:, Z]), ndof)
+    if bp.size:
+        rot = _seat_rotations(sleeper_dof, bearer_dof, bearer_sleeper, bearer_y, bp.sleeper, seat_y[bp.side])
+        m_bp, k_bp, c_bp = _baseplate_links(bp, bp_dof, seats, rot, sleeper_dof[bp.sleeper, Y], ndof)
+        m_sleeper, k_pad, c_pad = m_sleeper + m_bp, k_pad + k_bp, c_pad + c_bp
     lin = sup.in_matrix
     k_bed = _links(sup.idx[lin], sup.coef[lin], sup.k[lin], ndof)
     c_bed = _links(sup.idx[lin], sup.coef[lin], sup.c[lin], ndof)
@@ -455,11 +506,12 @@ def assemble(
         mass=(m_rail + m_sleeper + _scatter(b_idx, b_m, ndof)).tocsr(),
         damping=(alpha * m_rail + beta * k_rail + c_pad + c_bed + c_lat).tocsr(),
         stiffness=(k_rail + _scatter(b_idx, b_k, ndof) + k_pad + k_bed + k_adj + k_lat).tocsr(),
+        baseplates=bp, baseplate_dof=bp_dof,
     )
 
 
 def _numbering(n_nodes: int, sleeper_node: np.ndarray, boundary: str, lateral: bool, rigid: np.ndarray,
-               bearer_sleeper: np.ndarray):
+               bearer_sleeper: np.ndarray, baseplate_seat: np.ndarray):
     """:func:`number_dofs` for the planes of the model (vertical, or vertical and
     lateral) with the rail ends held as ``boundary`` says ("free", "pinned",
     "clamped"); Y and THETA are held with Z and PHI."""
@@ -468,7 +520,8 @@ def _numbering(n_nodes: int, sleeper_node: np.ndarray, boundary: str, lateral: b
         fixed = fixed + [c + 1 for c in fixed]  # Y, THETA follow Z, PHI
     constrained = [(node, c) for node in (0, n_nodes - 1) for c in fixed]
     return number_dofs(n_nodes, sleeper_node, (Z, PHI) if not lateral else (Z, Y, PHI, THETA),
-                       (Z, ROLL) if not lateral else (Z, Y, ROLL), constrained, rigid, bearer_sleeper)
+                       (Z, ROLL) if not lateral else (Z, Y, ROLL), constrained, rigid, bearer_sleeper,
+                       baseplate_seat)
 
 
 def _pad_links(pad_k: np.ndarray, pad_c: np.ndarray, rail_z: np.ndarray, seats, ndof: int):
@@ -517,11 +570,14 @@ def _bearer_elements(bearers, bearer_dof: np.ndarray, bearer_sleeper: np.ndarray
 
 
 def _lateral_links(lateral: dict, rail_dof: np.ndarray, sleeper_dof: np.ndarray, sleeper_node: np.ndarray,
-                   ndof: int):
+                   bp: fixing.Baseplates, bp_y: np.ndarray, ndof: int):
     """Stiffness and damping (ndof, ndof) of the lateral pads (rail y at the sleeper
-    to the sleeper's y) and the lateral trackbed (sleeper y to ground)."""
+    to the sleeper's y, or to the baseplate's ``bp_y`` (n_b,) on an indirect fixing)
+    and the lateral trackbed (sleeper y to ground)."""
     n_s = sleeper_dof.shape[0]
-    lat_idx = np.column_stack([rail_dof[:, sleeper_node, Y].T.reshape(-1), np.repeat(sleeper_dof[:, Y], 2)])
+    under = np.repeat(sleeper_dof[:, Y], 2)
+    under[bp.seat] = bp_y
+    lat_idx = np.column_stack([rail_dof[:, sleeper_node, Y].T.reshape(-1), under])
     lat_coef = np.tile([1.0, -1.0], (lat_idx.shape[0], 1))
     bed_idx = sleeper_dof[:, [Y]]
     k_lat = (_links(lat_idx, lat_coef, np.asarray(lateral["pad_k"], float).ravel(), ndof)
@@ -529,6 +585,37 @@ def _lateral_links(lateral: dict, rail_dof: np.ndarray, sleeper_dof: np.ndarray,
     c_lat = (_links(lat_idx, lat_coef, np.asarray(lateral["pad_c"], float).ravel(), ndof)
              + _links(bed_idx, np.ones((n_s, 1)), np.asarray(lateral["bed_c"], float), ndof))
     return k_lat, c_lat
+
+
+def _seat_rotations(sleeper_dof, bearer_dof, bearer_sleeper, bearer_y, sleeper, y) -> np.ndarray:
+    """(n,) the DOF of the seat's roll at lateral positions y (n,) [m] on sleepers
+    ``sleeper`` (n,): a rigid sleeper's roll, or the rotation dz/dy of the beam
+    bearer's node there (the node exists: :func:`sleeper_points` checked it)."""
+    rot = sleeper_dof[np.asarray(sleeper, np.int64), ROLL].copy()
+    for i in np.flatnonzero(np.isin(sleeper, bearer_sleeper)):
+        nodes = np.flatnonzero(bearer_sleeper == sleeper[i])
+        rot[i] = bearer_dof[nodes[np.argmin(np.abs(bearer_y[nodes] - y[i]))], 1]
+    return rot
+
+
+def _baseplate_links(bp: fixing.Baseplates, bp_dof: np.ndarray, seats, seat_rot: np.ndarray,
+                     sleeper_y: np.ndarray, ndof: int):
+    """Mass, stiffness and damping (ndof, ndof) of the baseplates (bp_dof (n_b, 3): z,
+    y, roll) and their pads: z to the seat point (``seats`` (2 n_s, m) of all seats),
+    roll to the seat's roll DOF ``seat_rot`` (n_b,), y (3-D) to the sleeper's y
+    ``sleeper_y`` (n_b,). The rail pads on them are the rail pads' links."""
+    dz, dy, dr = bp_dof[:, Z], bp_dof[:, Y], bp_dof[:, ROLL]
+    dofs, inertia = np.concatenate([dz, dy, dr]), np.concatenate([bp.mass, bp.mass, bp.roll_inertia])
+    keep = dofs >= 0  # no y in the vertical model
+    m = sp.coo_matrix((inertia[keep], (dofs[keep], dofs[keep])), shape=(ndof, ndof)).tocsr()
+    z_idx, z_coef = fixing.pad_rows(bp, dz, seats)
+    pair = np.tile([1.0, -1.0], (bp.size, 1))
+    r_idx, y_idx = np.column_stack([dr, seat_rot]), np.column_stack([dy, sleeper_y])
+    k = _links(z_idx, z_coef, bp.k, ndof) + _links(r_idx, pair, bp.roll_k, ndof)
+    c = _links(z_idx, z_coef, bp.c, ndof) + _links(r_idx, pair, bp.roll_c, ndof)
+    if np.any(dy >= 0):
+        k, c = k + _links(y_idx, pair, bp.lateral_k, ndof), c + _links(y_idx, pair, bp.lateral_c, ndof)
+    return m, k, c
 
 
 def _adjacent_track(adjacent: np.ndarray, rigid: np.ndarray, sleeper_dof: np.ndarray, bearer_dof: np.ndarray,

@@ -70,6 +70,7 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
             "trackbed_stiffness": p.track.bed_k.ravel().copy()}
     hist = out.histories
     empty = np.zeros((0, sol.end_z.shape[1]))
+    pads = pad_forces(p.track, sol)
     return Result(
         name=sc.name, scenario_yaml=text, version=__version__, six_foot_side=sc.track.six_foot_side,
         filter_cutoff=out.filter_cutoff, time=sol.time, wheel_x=sol.wheel_x, contact_force=sol.contact_force,
@@ -77,16 +78,36 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
         wheel_rail=p.vehicle.wheel_rail, wheel_set=p.vehicle.wheel_set, static_wheel_load=sol.static_force,
         sleeper_x=p.track.sleeper_x, impact_wheel=cols[:, 0].astype(np.int64), impact_x=cols[:, 1],
         p1=cols[:, 2], t_p1=cols[:, 3], p2=cols[:, 4], t_p2=cols[:, 5],
-        envelopes=ends, pad_force_max=sol.pad_force_max,
+        envelopes=ends, pad_force_max=pads["pad_force_max"], baseplate_pad_force_max=pads["baseplate_pad_force_max"],
         time_hist=sol.time_hist if hist else np.zeros(0),
         end_z=sol.end_z if hist else empty, ballast_force=sol.ballast_force if hist else empty,
-        pad_force=sol.pad_force if hist else empty, iterations=sol.iterations, timing=sol.timing,
+        pad_force=pads["pad_force"] if hist else empty, iterations=sol.iterations, timing=sol.timing,
+        baseplate_pad_force=(pads["baseplate_pad_force"] if hist or pads["baseplate_pad_force"] is None
+                             else empty),
         supports=support_summary(p.track, sol), bearers=bearer_summary(p.track, sol),
         contact=contact if hist else None,
         contact_summary=None if contact is None else contact_summary(contact),
         lead_in=p.lead_in, lead_in_time=p.lead_in_steps * dt,
         loaded_span=p.loaded_span(),
     )
+
+
+def pad_forces(tr, sol: Solution) -> dict:
+    """The kernel's pad forces [N] split into the rail pads' (2 n_s columns) and, with
+    baseplates, the baseplate pads' per seat (2 n_s columns, NaN at a direct fixing):
+    pad_force (n_h, 2 n_s), pad_force_max (2 n_s,), baseplate_pad_force (n_h, 2 n_s)
+    and baseplate_pad_force_max (2 n_s,) (None without baseplates)."""
+    bp = tr.baseplates
+    if not bp.size:
+        return {"pad_force": sol.pad_force, "pad_force_max": sol.pad_force_max, "baseplate_pad_force": None,
+                "baseplate_pad_force_max": None}
+    n = 2 * tr.sleeper_x.size
+    hist = np.full(sol.pad_force[:, :n].shape, np.nan)
+    hist[:, bp.seat] = sol.pad_force[:, n:]
+    top = np.full(n, np.nan)
+    top[bp.seat] = sol.pad_force_max[n:]
+    return {"pad_force": sol.pad_force[:, :n], "pad_force_max": sol.pad_force_max[:n], "baseplate_pad_force": hist,
+            "baseplate_pad_force_max": top}
 
 
 #: a contact force this many times the static wheel load is suspect (measured P1 on

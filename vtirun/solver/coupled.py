@@ -348,11 +348,11 @@ def _run_structures(p: Problem, fac, nl: supports.NonlinearSprings, start: _Star
     sup = tr.supports
     sup_nl = -np.ones(sup.k.size, np.int64)
     sup_nl[nl.sup] = np.arange(nl.size)
-    pad_idx, pad_coef = tr.pad_map()
+    pad_idx, pad_coef, pad_k, pad_c = tr.pad_rows()  # the rail pads, then the baseplate pads
     obs_idx, obs_coef = tr.bearer_observations()
     supports_ = make(Supports, idx=pidx(sup.idx), coef=sup.coef, k=sup.k, c=sup.c, end=sup.end, weight=sup.weight,
-                     nl=sup_nl, pad_idx=pidx(pad_idx), pad_coef=pad_coef, pad_k=tr.pad_k.ravel().copy(),
-                     pad_c=tr.pad_c.ravel().copy(), obs_idx=pidx(obs_idx), obs_coef=obs_coef)
+                     nl=sup_nl, pad_idx=pidx(pad_idx), pad_coef=pad_coef, pad_k=pad_k,
+                     pad_c=pad_c, obs_idx=pidx(obs_idx), obs_coef=obs_coef)
     nl_cols, nl_span, nl_g = supports.compliance(nl, fac.solve, perm)
     # the corrections of the start state include the damper force of its velocity
     nl_r = nl.correction(nl.rows @ s0.track, nl.rows @ start.v_track) if nl.size else start.r.copy()

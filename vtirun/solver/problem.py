@@ -58,7 +58,8 @@ class Problem:
     def influence_length(self) -> float:
         """[m] the margin of the loaded span (see :mod:`vtirun.model.span`)."""
         tr = self.track
-        return span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.pad_k, tr.bed_k, tr.sleeper_x)
+        return span.track_influence_length(tr.sections.e * tr.sections.i_vertical, tr.fixing_stiffness, tr.bed_k,
+                                           tr.sleeper_x)
 
     def loaded_span(self) -> np.ndarray:
         """(2,) [m] the sleeper ends every wheelset of the run passes fully after its lead-in."""
