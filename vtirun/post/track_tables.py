@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from vtirun.model import modes
+from vtirun.model import fixing, modes
 from vtirun.model import receptance as rc
 from vtirun.model.track import TrackModel
 from vtirun.post.table import Table
@@ -46,11 +46,25 @@ def receptance(tr: TrackModel, at: float, rail: int, rail_name: str, cross: bool
     rows += [(f"peak {i + 1}", p.frequency, p.magnitude) for i, p in enumerate(found)]
     rows += [("first track mode", f1, np.nan), ("pinned-pinned mode", fpp, np.nan),
              ("pinned-pinned, Euler-Bernoulli", f_eb, np.nan), ("pinned-pinned, Timoshenko", f_t, np.nan)]
+    rows += _baseplate_rows(tr, at, rail)
     table = Table(f"{kind.capitalize()} receptance, {rail_name} rail at x = {at:g} m",
                   {"what": np.array([r_[0] for r_ in rows], dtype=object),
                    "frequency": np.array([r_[1] for r_ in rows]), "magnitude": np.array([r_[2] for r_ in rows])},
                   {"frequency": "Hz", "magnitude": "1e-9 m/N"}, {"magnitude": 1e9})
     return Receptance(freqs, h, {"first_track": (f1, shape1), "pinned_pinned": (fpp, shape_pp)}, table)
+
+
+def _baseplate_rows(tr: TrackModel, at: float, rail: int) -> list[tuple[str, float, float]]:
+    """With baseplates on the loaded rail: the nearest one's bounce between its pads
+    with the rail and the seat held, sqrt((k_rail_pad + k_baseplate_pad) / m) / 2 pi,
+    near which the receptance has its baseplate antiresonance and resonance."""
+    bp = tr.baseplates
+    on = np.flatnonzero(bp.side == rail)
+    if not on.size:
+        return []
+    b = on[np.argmin(np.abs(tr.sleeper_x[bp.sleeper[on]] - at))]
+    f = fixing.plate_frequency(tr.pad_k.reshape(-1)[bp.seat[b]], bp)[b]
+    return [(f"baseplate on its pads, sleeper {bp.sleeper[b]}", float(f), np.nan)]
 
 
 def stiffness_table(tr: TrackModel, ref: float) -> Table:
