@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
-from conftest import plain_line
+from conftest import ROOT, changed, plain_line
 from typer.testing import CliRunner
 
 from vtirun.build import checker, prepare
@@ -277,3 +277,32 @@ def test_load_vector_unchanged_by_baseplates():
     dr, ind = track_of(), track_of(**{"track.baseplates": {"mass": 12.0, "pad": pad(2e8)}})
     assert load_vector(ind, 6.15).sum() == pytest.approx(load_vector(dr, 6.15).sum())
     assert bandwidth(ind.stiffness, np.arange(ind.ndof)) <= bandwidth(dr.stiffness, np.arange(dr.ndof)) + 6
+
+
+def test_3d_massless_baseplates_are_the_pads_in_series_over_the_crossing():
+    """The 3-D model (profile contact) over configs/parametric_crossing.yaml's crossing
+    transfer (the leading wheelset's): baseplates of 1e-5 kg under every seat, rail pads and baseplate pads of
+    twice its pads' stiffness (vertical 140 + 140, lateral 800 + 800 kN/mm, lateral
+    dampers 480 + 480 kN*s/m, the same loss factor), are its direct fixing: the wheel's
+    normal and lateral forces, P1 and P2, both pads' forces and the ballast forces agree
+    to 1e-6 of their largest."""
+    import yaml
+
+    doc = yaml.safe_load((ROOT / "configs" / "parametric_crossing.yaml").read_text())
+    doc["vehicle"]["start"], doc["solver"]["distance"] = "13 m", "4.5 m"
+    doubled = {"lateral_stiffness": "800 kN/mm", "lateral_damping": "480 kN*s/m"}
+    ind = changed(doc, **{"track.pads": {**doc["track"]["pads"], "vertical_stiffness": "140 kN/mm", **doubled},
+                          "track.baseplates": {"mass": 1e-5, "pad": {"vertical_stiffness": "140 kN/mm",
+                                                                     "damping": doc["track"]["pads"]["damping"],
+                                                                     **doubled}}})
+    results = []
+    for d in (ind, doc):
+        sc = Scenario.model_validate(d)
+        prep = prepare(sc)
+        results.append(postprocess(sc, prep, solve(prep.problem), ""))
+    a, b = results
+    assert b.p1.size == 1  # the leading wheelset transfers to the nose
+    for got, want in ((a.contact_force, b.contact_force), (a.contact["lateral_force"], b.contact["lateral_force"]),
+                      (a.p1, b.p1), (a.p2, b.p2), (a.pad_force, b.pad_force), (a.baseplate_pad_force, b.pad_force),
+                      (a.ballast_force, b.ballast_force)):
+        assert rel(got, want) < 1e-6

@@ -31,7 +31,8 @@ class Solution:
     envelope: per sleeper end (2 n_s,), by the names of rows.ENVELOPES: max
     displacement [m], max |velocity| [m/s], max |acceleration| [m/s^2], max ballast
     force [N], max ballast energy F_b*z_b [J], dissipated trackbed damper energy [J],
-    max ballast power F_b*dz_b/dt [W]; pad_force_max (2 n_s,) [N].
+    max ballast power F_b*dz_b/dt [W]; pad_force_max (2 n_s + n_b,) [N]: the pad arrays
+    hold the rail pads, then the n_b baseplate pads (TrackModel.pad_rows).
     support_envelope: per trackbed spring (n_sup,) max/min compression [m] and
     max/min dynamic force [N]; support_events (n_j, 3) per nonlinear spring: lift-offs,
     gap closures, first closing step (-1: never); bearer_envelope (2, n_o): max and
