@@ -85,15 +85,19 @@ def series_pair(m: float):
             {"track.pads": pad(fixing.series(k1, k2))})
 
 
-def test_a_massless_baseplate_is_the_two_pads_in_series_in_the_receptance():
+@pytest.mark.parametrize("bearer", ["rigid", "flexible"])
+def test_a_massless_baseplate_is_the_two_pads_in_series_in_the_receptance(bearer):
     """Without mass the baseplate only passes the force on: the two Kelvin pads in series
     have the complex stiffness (k1 + i w c1)(k2 + i w c2) / (k1 + k2 + i w (c1 + c2)),
     which is the Kelvin pad k1 k2 / (k1 + k2), c1 c2 / (c1 + c2) exactly when c1/k1 =
     c2/k2 (here: the same loss factor at the same frequency). m -> 1e-5 kg leaves the
-    baseplate's own mode near 10^5 Hz, which changes H below 3 kHz by about (f/f_b)^2."""
+    baseplate's own mode near 10^5 Hz, which changes H below 3 kHz by about (f/f_b)^2.
+    On rigid sleepers and on flexible beam bearers (the baseplate pad on the bearer's
+    seat node, its roll on the node's rotation)."""
     indirect, direct = series_pair(1e-5)
-    base = {"track.sleepers.count": 30, "vehicle.start": 3.0, "solver.distance": 0.1}
-    f = np.arange(0.0, 3000.0, 5.0)
+    base = {"track.sleepers.count": 30, "track.sleepers.model": bearer, "vehicle.start": 3.0,
+            "solver.distance": 0.1}
+    f = np.arange(0.0, 3000.0, 10.0)
     h_i = receptance(track_of(**base, **indirect), 9.15, f)
     h_d = receptance(track_of(**base, **direct), 9.15, f)
     assert np.max(np.abs(h_i - h_d) / np.abs(h_d)) < 2e-5
