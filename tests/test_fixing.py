@@ -237,6 +237,9 @@ def test_baseplate_outputs_in_the_run_file(tmp_path):
         assert np.isnan(top[4]).all() and np.isfinite(top[5:8]).all() and np.isnan(top[8:]).all()
         assert np.all(top[5:8] > 10e3)  # the wheel passes over them
     back = hdf5.read(path)
+    seat = back.seat_force_max().reshape(-1, 2)
+    np.testing.assert_array_equal(seat[5:8], back.baseplate_pad_force_max.reshape(-1, 2)[5:8])
+    np.testing.assert_array_equal(seat[:5], back.pad_force_max.reshape(-1, 2)[:5])
     np.testing.assert_array_equal(back.baseplate_pad_force_max, res.baseplate_pad_force_max)
     np.testing.assert_array_equal(back.baseplate_pad_force, res.baseplate_pad_force)
     direct = hdf5.write(run(), tmp_path / "direct.h5")

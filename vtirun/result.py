@@ -85,6 +85,12 @@ class RunSummary:
         x = np.repeat(self.sleeper_x, 2)
         return (x >= self.loaded_span[0]) & (x <= self.loaded_span[1])
 
+    def seat_force_max(self) -> np.ndarray:
+        """(2 n_s,) [N] the largest force on each sleeper's rail seat: the baseplate pad's
+        on an indirect fixing, the rail pad's on a direct one."""
+        bp = self.baseplate_pad_force_max
+        return self.pad_force_max.copy() if bp is None else np.where(np.isnan(bp), self.pad_force_max, bp)
+
     def span_note(self) -> str:
         """The loaded span and the lead-in, in words, for table titles."""
         a, b = self.loaded_span
