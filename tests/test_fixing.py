@@ -3,6 +3,8 @@
 An indirect fixing is rail -> rail pad (k1, c1) -> baseplate (mass m, roll inertia I)
 -> baseplate pad (k2, c2) -> rail seat; see vtirun.model.fixing."""
 
+import csv
+
 import h5py
 import numpy as np
 import pytest
@@ -313,3 +315,18 @@ def test_3d_massless_baseplates_are_the_pads_in_series_over_the_crossing():
                       (a.p1, b.p1), (a.p2, b.p2), (a.pad_force, b.pad_force), (a.baseplate_pad_force, b.pad_force),
                       (a.ballast_force, b.ballast_force)):
         assert rel(got, want) < 1e-6
+
+
+def test_receptance_command_names_the_baseplate_frequency():
+    """`vtirun receptance` on the shipped indirect variant adds the baseplate's bounce on
+    its pads, sqrt((600 + 180) kN/mm / 12 kg) / 2 pi = 1283 Hz; the direct file has no such row."""
+    out = {}
+    for name in ("plain_line_60E1", "plain_line_60E1_indirect"):
+        res = runner.invoke(app, ["receptance", str(ROOT / "configs" / f"{name}.yaml"), "--at", "19.5",
+                                  "--fmax", "400", "--format", "csv"])
+        assert res.exit_code == 0, res.output
+        out[name] = res.output
+    assert "baseplate" not in out["plain_line_60E1"]
+    rows = csv.reader(out["plain_line_60E1_indirect"].splitlines())
+    row = next(r for r in rows if r and r[0].startswith("baseplate on its pads"))
+    assert float(row[1]) == pytest.approx(np.sqrt(780e6 / 12.0) / (2 * np.pi), rel=1e-5)  # 6 digits printed
