@@ -97,14 +97,14 @@ def test_a_massless_baseplate_is_the_two_pads_in_series_in_the_receptance(bearer
     On rigid sleepers and on flexible beam bearers (the baseplate pad on the bearer's
     seat node, its roll on the node's rotation)."""
     indirect, direct = series_pair(1e-5)
-    base = {"track.sleepers.count": 30, "track.sleepers.model": bearer, "vehicle.start": 3.0,
+    base = {"track.sleepers.count": 16, "track.sleepers.model": bearer, "vehicle.start": 3.0,
             "solver.distance": 0.1}
     f = np.arange(0.0, 3000.0, 10.0)
-    h_i = receptance(track_of(**base, **indirect), 9.15, f)
-    h_d = receptance(track_of(**base, **direct), 9.15, f)
+    h_i = receptance(track_of(**base, **indirect), 4.35, f)
+    h_d = receptance(track_of(**base, **direct), 4.35, f)
     assert np.max(np.abs(h_i - h_d) / np.abs(h_d)) < 2e-5
     # a real baseplate (12 kg) changes it by far more
-    h_12 = receptance(track_of(**base, **series_pair(12.0)[0]), 9.15, f)
+    h_12 = receptance(track_of(**base, **series_pair(12.0)[0]), 4.35, f)
     assert np.max(np.abs(h_12 - h_d) / np.abs(h_d)) > 0.05
 
 
