@@ -358,7 +358,7 @@ def number_dofs(n_nodes: int, sleeper_node: np.ndarray, rail_components, sleeper
     plate_active = np.zeros((seat.size, 3), bool)
     plate_active[:, list(sleeper_components)] = True
     # sort key: position along the track first, then rail / baseplate / sleeper / bearer
-    # node and component (without baseplates the order of before they existed)
+    # node and component (a model without baseplates keeps the numbering it had before them)
     slot = 1 << 16
     rail_key = (np.arange(n_nodes)[None, :, None] * slot + np.arange(2)[:, None, None] * 4
                 + np.arange(4)[None, None, :])
