@@ -330,3 +330,24 @@ def test_receptance_command_names_the_baseplate_frequency():
     rows = csv.reader(out["plain_line_60E1_indirect"].splitlines())
     row = next(r for r in rows if r and r[0].startswith("baseplate on its pads"))
     assert float(row[1]) == pytest.approx(np.sqrt(780e6 / 12.0) / (2 * np.pi), rel=1e-5)  # 6 digits printed
+
+
+def test_summary_lists_the_rail_seats_with_baseplates(tmp_path):
+    """`vtirun summary` adds a "Rail seats" table to a run with baseplates (the rail-pad and
+    baseplate-pad maxima in kN, blank at a direct seat); a direct run keeps its tables and
+    gives the rail pads' on request."""
+    res = run(**{"track.baseplates": {"mass": 12.0, "pad": pad(200e6), "sleepers": [6]}})
+    path = hdf5.write(res, tmp_path / "run.h5")
+    out = runner.invoke(app, ["summary", str(path), "--all", "--format", "text"])
+    assert out.exit_code == 0, out.output
+    assert "Rail seats" in out.output and "baseplate_pad [kN]" in out.output
+    csv_out = runner.invoke(app, ["summary", str(path), "--table", "seats", "--all", "--format", "csv"])
+    rows = list(csv.reader(csv_out.output.splitlines()))
+    header, body = rows[0], rows[1:]
+    assert header[-2:] == ["rail_pad [kN]", "baseplate_pad [kN]"] and len(body) == 40
+    assert body[12][-1] != "" and float(body[12][-1]) == pytest.approx(res.baseplate_pad_force_max[12] / 1e3, rel=1e-5)
+    assert body[11][-1] == "" and float(body[11][-2]) == pytest.approx(res.pad_force_max[11] / 1e3, rel=1e-5)
+    direct = hdf5.write(run(), tmp_path / "direct.h5")
+    assert "Rail seats" not in runner.invoke(app, ["summary", str(direct)]).output
+    seats = runner.invoke(app, ["summary", str(direct), "--table", "seats", "--format", "csv"])
+    assert seats.exit_code == 0 and "baseplate" not in seats.output and "rail_pad [kN]" in seats.output

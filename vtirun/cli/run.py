@@ -21,6 +21,7 @@ class Which(str, Enum):
     supports = "supports"
     bearers = "bearers"
     contact = "contact"
+    seats = "seats"
 
 
 @app.command()

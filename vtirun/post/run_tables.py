@@ -143,15 +143,35 @@ def sleeper_table(s: RunSummary, every: bool = True) -> Table:
         index=3)
 
 
+def seat_table(s: RunSummary, every: bool = True) -> Table:
+    """Per rail seat: the largest rail-pad force and, on an indirect fixing, the largest
+    baseplate-pad force (blank at a direct seat); every seat, or (``every`` False) those
+    of the loaded span."""
+    n_s = s.sleeper_x.size
+    keep = np.ones(2 * n_s, bool) if every or not s.loaded_ends().any() else s.loaded_ends()
+    cols = {"sleeper": np.repeat(np.arange(n_s), 2), "x": np.repeat(s.sleeper_x, 2),
+            "rail": np.tile(np.array(["left", "right"], dtype=object), n_s), "rail_pad": s.pad_force_max}
+    if s.baseplate_pad_force_max is not None:
+        cols["baseplate_pad"] = s.baseplate_pad_force_max
+    cols = {k: np.asarray(v)[keep] for k, v in cols.items()}
+    units = {"x": "m", "rail_pad": "kN", "baseplate_pad": "kN"}
+    which = "" if keep.all() else f"; shown: these {int(keep.sum())} of {keep.size} seats (--all: every seat)"
+    return Table(f"Rail seats: largest pad forces over the run ({s.span_note()}){which}", cols, units,
+                 {"rail_pad": 1e-3, "baseplate_pad": 1e-3}, legend=(
+                     "rail_pad: the rail pad's force (+ compression), on the sleeper's seat (direct fixing) or on the "
+                     "baseplate (indirect); baseplate_pad: the baseplate pad's, on the seat (blank: a direct seat)."),
+                 index=3)
+
+
 #: name (as ``vtirun summary --table``) -> the function that builds it
 TABLES = {"wheels": wheel_table, "impacts": impact_table, "sleepers": sleeper_table,
-          "supports": support_table, "bearers": bearer_table, "contact": contact_table}
+          "supports": support_table, "bearers": bearer_table, "contact": contact_table, "seats": seat_table}
 
 
 def applicable(s: RunSummary) -> list[str]:
     """The names of the tables that apply to a run: wheels, impacts and sleepers always;
-    supports, bearers and contact where the run has them."""
-    return ["wheels", "impacts", "sleepers"] + (
+    seats (with baseplates), supports, bearers and contact where the run has them."""
+    return ["wheels", "impacts", "sleepers"] + (["seats"] if s.baseplate_pad_force_max is not None else []) + (
         ["supports"] if s.supports is not None and s.supports["nonlinear"].any() else []) + (
         ["bearers"] if s.bearers is not None else []) + (
         ["contact"] if s.contact_summary is not None else [])
@@ -160,5 +180,6 @@ def applicable(s: RunSummary) -> list[str]:
 def run_tables(s: RunSummary, names: list[str] | None = None, every: bool = True) -> list[Table]:
     """The named tables of a run, or (``names`` None) every table that applies to it
     (:func:`applicable`); ``every`` False: the sleeper table of the loaded span only."""
-    return [sleeper_table(s, every) if n == "sleepers" else TABLES[n](s)
+    per_end = {"sleepers": sleeper_table, "seats": seat_table}
+    return [per_end[n](s, every) if n in per_end else TABLES[n](s)
             for n in (applicable(s) if names is None else names)]
