@@ -78,6 +78,8 @@ def run_page(run, uses, traffic) -> str:
                     png_data(lambda f: plots.trackbed_stiffness(s, f))]
     sections = [("Forces", [table_html(t) for t in tables[:2]] + force_figs),
                 ("Sleepers and trackbed", sleeper_figs + [table_html(tables[2])])]
+    if s.baseplate_pad_force_max is not None:  # an indirect fixing: the rail pads' and baseplate pads' forces
+        sections.append(("Rail seats", [table_html(run_tables(s, ["seats"])[0])]))
     if uses:
         kind = "per_100_days" if traffic else "per_1e6_passes"
         sections.append(("Settlement", [
