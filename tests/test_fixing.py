@@ -333,9 +333,9 @@ def test_receptance_command_names_the_baseplate_frequency():
 
 
 def test_summary_lists_the_rail_seats_with_baseplates(tmp_path):
-    """`vtirun summary` adds a "Rail seats" table to a run with baseplates (the rail-pad and
-    baseplate-pad maxima in kN, blank at a direct seat); a direct run keeps its tables and
-    gives the rail pads' on request."""
+    """`vtirun summary` (and `vtirun report`) add a "Rail seats" table to a run with
+    baseplates (the rail-pad and baseplate-pad maxima in kN, blank at a direct seat); a
+    direct run keeps its tables and gives the rail pads' on request."""
     res = run(**{"track.baseplates": {"mass": 12.0, "pad": pad(200e6), "sleepers": [6]}})
     path = hdf5.write(res, tmp_path / "run.h5")
     out = runner.invoke(app, ["summary", str(path), "--all", "--format", "text"])
@@ -347,6 +347,8 @@ def test_summary_lists_the_rail_seats_with_baseplates(tmp_path):
     assert header[-2:] == ["rail_pad [kN]", "baseplate_pad [kN]"] and len(body) == 40
     assert body[12][-1] != "" and float(body[12][-1]) == pytest.approx(res.baseplate_pad_force_max[12] / 1e3, rel=1e-5)
     assert body[11][-1] == "" and float(body[11][-2]) == pytest.approx(res.pad_force_max[11] / 1e3, rel=1e-5)
+    report = runner.invoke(app, ["report", str(path), "-o", str(tmp_path / "report")])
+    assert report.exit_code == 0 and "Rail seats" in (tmp_path / "report" / "index.html").read_text()
     direct = hdf5.write(run(), tmp_path / "direct.h5")
     assert "Rail seats" not in runner.invoke(app, ["summary", str(direct)]).output
     seats = runner.invoke(app, ["summary", str(direct), "--table", "seats", "--format", "csv"])
