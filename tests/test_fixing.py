@@ -278,14 +278,16 @@ def test_profile_contact_needs_the_baseplate_pads_lateral_stiffness():
         build_track(sc.track, 4, checker.Checker(None), lateral=True)
 
 
-def test_load_vector_unchanged_by_baseplates():
-    """The rail DOFs a wheel loads are numbered around the baseplates' (which sit
-    between the rails' and the sleepers' at each sleeper): the band stays narrow."""
+def test_baseplates_keep_the_matrices_banded():
+    """The baseplates' DOFs are numbered between the rails' and the sleeper's at each
+    sleeper: the half-bandwidth grows by the four baseplate DOFs of a sleeper (7 -> 11 in
+    the vertical model), not with the track's length; a wheel's load vector is unchanged."""
     from vtirun.linalg.banded import bandwidth
 
     dr, ind = track_of(), track_of(**{"track.baseplates": {"mass": 12.0, "pad": pad(2e8)}})
     assert load_vector(ind, 6.15).sum() == pytest.approx(load_vector(dr, 6.15).sum())
-    assert bandwidth(ind.stiffness, np.arange(ind.ndof)) <= bandwidth(dr.stiffness, np.arange(dr.ndof)) + 6
+    assert bandwidth(dr.stiffness, np.arange(dr.ndof)) == 7
+    assert bandwidth(ind.stiffness, np.arange(ind.ndof)) == 11
 
 
 def test_3d_massless_baseplates_are_the_pads_in_series_over_the_crossing():
