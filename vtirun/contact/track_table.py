@@ -152,7 +152,7 @@ OK, OUTSIDE, NAN_CELL = 0, 1, 2
 
 #: Bumped whenever what a table holds or how it is computed changes, so that
 #: cached tables of an older version are never used (part of the cache key).
-FORMAT_VERSION = 3
+FORMAT_VERSION = 4
 
 # lookup_track accepts y_w this far [grid steps] outside the grid: rounding of the ends.
 _EDGE = 1e-9
@@ -325,7 +325,7 @@ def track_contact_table(rails_at, x, wheel, layout: TrackLayout = TrackLayout(),
 
     ``refine`` [m]: None (default) tabulates at ``x`` only. A tolerance adds
     positions where linear interpolation of GAP misses the direct search by
-    more than it at the middle of an interval (checked on every 4th y_w),
+    more than it at the middle of an interval (checked on every y_w row),
     halving down to ``min_spacing`` [m]: the kink where the contact moves from
     the wing rail to the nose needs that (module docstring). ``refine_y``
     (lo, hi) [m] checks only y_w in that range (default all): flange contacts
@@ -371,7 +371,7 @@ def track_contact_table(rails_at, x, wheel, layout: TrackLayout = TrackLayout(),
     row_blocks, centred = zip(*(row(xi, pair, y_w) for xi, pair in zip(x, rails)))
     positions, blocks = list(x), list(row_blocks)
     if refine is not None:
-        check = np.arange(0, n_y, 4)
+        check = np.arange(n_y)  # every row: the transfer kink moves with y_w (every 4th left 13 um)
         if refine_y is not None:
             check = check[(y_w[check] >= refine_y[0]) & (y_w[check] <= refine_y[1])]
         positions, blocks = _refine_positions(positions, blocks, rails, rails_at, row, y_w,
