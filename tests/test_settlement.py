@@ -237,13 +237,27 @@ def test_settle_warns_where_the_settled_track_unloads_a_force_ratio_law():
     fresh_static = np.full((3, 2), 20e3)
     settled = fresh_static.copy()
     settled[1, 1] = 3e3                             # 15 % left at sleeper 1, second column
-    fresh, warned = [], set()
+    warned: set[int] = set()
     with w.catch_warnings(record=True) as caught:
         w.simplefilter("always")
-        _warn_unloaded(ratio_law, x, keep, fresh_static, fresh, warned, ("cess", "6ft"))
-        _warn_unloaded(ratio_law, x, keep, settled, fresh, warned, ("cess", "6ft"))
-        _warn_unloaded(ratio_law, x, keep, settled, fresh, warned, ("cess", "6ft"))   # said once
-        _warn_unloaded(plain_law, x, keep, settled, [fresh_static], set(), ("cess", "6ft"))
+        _warn_unloaded(ratio_law, x, keep, fresh_static, fresh_static, warned, ("cess", "6ft"))
+        _warn_unloaded(ratio_law, x, keep, settled, fresh_static, warned, ("cess", "6ft"))
+        _warn_unloaded(ratio_law, x, keep, settled, fresh_static, warned, ("cess", "6ft"))   # said once
+        _warn_unloaded(plain_law, x, keep, settled, fresh_static, set(), ("cess", "6ft"))
     said = [str(c.message) for c in caught if issubclass(c.category, ValidityWarning)]
     assert len(said) == 1, said
     assert "sleeper 1 (6ft end, x = 0.60 m) 15%" in said[0]
+
+
+def test_static_force_fresh_keeps_the_force_ratio_of_the_as_built_track(tmp_path):
+    """settlement.long_term.static_force: fresh divides by the fresh track's static
+    ballast force in every block: on a soft spot whose neighbours take load, the
+    blocks then settle the soft ends less than with the settled track's own force
+    (its falling F_stat raises (F_max / F_stat)^5 there), and the first block, on the
+    fresh track, is the same either way."""
+    a = settle_case(tmp_path, SOFT)
+    b = settle_case(tmp_path, SOFT, static_force="fresh")
+    np.testing.assert_allclose(b.blocks[0].settlement, a.blocks[0].settlement, rtol=1e-12)
+    x = np.repeat(a.sleeper_x, 2)
+    soft = (x > 10.7) & (x < 12.1)
+    assert b.blocks[-1].settlement[soft].max() < a.blocks[-1].settlement[soft].max()

@@ -78,17 +78,15 @@ UNLOADED_SHARE = 0.25
 
 
 def _warn_unloaded(driver: rates.LawUse, sleeper_x: np.ndarray, keep: np.ndarray, static: np.ndarray,
-                   fresh: list[np.ndarray], warned: set[int], sides: tuple[str, str]) -> None:
+                   fresh: np.ndarray, warned: set[int], sides: tuple[str, str]) -> None:
     """Warn once per sleeper end where the settled track has taken the static ballast
-    force ``static`` (n_s, 2) [N] below UNLOADED_SHARE of the fresh track's (``fresh``
-    holds it after the first call), for a law that divides by it (F_max / F_stat): its
+    force ``static`` (n_s, 2) [N] below UNLOADED_SHARE of the fresh track's ``fresh``,
+    for a law that divides by it (F_max / F_stat) with ``static_force: settled``: its
     rate there grows without bound as the end hangs, far outside its calibration."""
-    if not fresh:
-        fresh.append(static.copy())
     if "static_ballast_force" not in driver.info.inputs:
         return
     with np.errstate(invalid="ignore", divide="ignore"):
-        share = np.where(fresh[0] > 0.0, static / fresh[0], 1.0)
+        share = np.where(fresh > 0.0, static / fresh, 1.0)
     for flat in np.flatnonzero(keep.ravel() & (share.ravel() < UNLOADED_SHARE)):
         if int(flat) in warned:
             continue
@@ -98,7 +96,8 @@ def _warn_unloaded(driver: rates.LawUse, sleeper_x: np.ndarray, keep: np.ndarray
             f"{driver.label}: the settled track leaves sleeper {s_} ({sides[side]} end, "
             f"x = {sleeper_x[s_]:.2f} m) {share.ravel()[flat]:.0%} of its fresh static ballast force; the law "
             f"divides by that force, so its settlement rate there is extrapolated far beyond its calibration "
-            "(a tamping trigger, settlement.long_term.tamp_trigger, or a law without the force ratio avoids it)"),
+            "(settlement.long_term.static_force: fresh, a tamping trigger, settlement.long_term.tamping.trigger, "
+            "or a law without the force ratio avoids it)"),
             stacklevel=2)
 
 
@@ -187,6 +186,7 @@ def settle(sc: Scenario, prep: Prepared, text: str,
     profiles: list[np.ndarray] = []
     last: dict[str, Any] = {}  # the last block's summary, and the other vehicle types'
     fresh: list[np.ndarray] = []  # the fresh track's static ballast force per end, from the first block
+    hold_fresh = lt is not None and lt.static_force == "fresh"
     warned: set[int] = set()
 
     def vti(settlement: np.ndarray):
@@ -204,9 +204,15 @@ def settle(sc: Scenario, prep: Prepared, text: str,
         if not keep.any():
             raise NumericalFailure(f"the VTI run passes no sleeper end fully ({summary.span_note()}): lengthen "
                                    "solver.distance so that the vehicle runs over the part of the track to settle")
+        if not fresh:  # the first block runs the fresh track
+            fresh.extend(np.asarray(e["static_ballast_force"]).copy() for e in [ends] + [o[1] for o in others])
+        if hold_fresh:
+            ends = {**ends, "static_ballast_force": fresh[0]}
+            others = [(o[0], {**o[1], "static_ballast_force": f}) for o, f in zip(others, fresh[1:])]
+        else:
+            _warn_unloaded(driver, track.sleeper_x, keep, np.asarray(ends["static_ballast_force"]), fresh[0],
+                           warned, summary.side_names())
         loaded = {k: np.asarray(v)[keep] for k, v in ends.items()}
-        _warn_unloaded(driver, track.sleeper_x, keep, np.asarray(ends["static_ballast_force"]), fresh, warned,
-                       summary.side_names())
 
         shares = (np.array([p.passes_per_day for p in tr_.parts]) / tr_.passes_per_day
                   if isinstance(tr_, traffic.Mix) else np.ones(1))

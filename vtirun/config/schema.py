@@ -804,6 +804,11 @@ class LongTerm(Strict):
     max_increment: Q("m", gt=0, description="cap on the largest settlement increment of a block") = 0.5e-3
     growth: float = Field(1.5, ge=1, le=100, description="factor by which a block may grow on the next")
     tamping: Tamping | None = None
+    static_force: Literal["settled", "fresh"] = Field(
+        "settled", description="the static ballast force F_b,stat a law divides by (Eq. 8.1's F_max / F_stat): "
+        "settled, the settled track's own (its redistribution cancels in the ratio), which falls towards 0 at an "
+        "end that comes to hang and makes the ratio diverge (warned); fresh, the as-built track's, which keeps it "
+        "bounded (the dynamic amplification over the design static load)")
 
     @model_validator(mode="after")
     def _target(self):
