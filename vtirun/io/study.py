@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import datetime as _dt
 import os
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -209,10 +209,13 @@ def _stamp(f: h5py.File):
 
 
 def commit(path: str | os.PathLike, name: str, sweep_yaml: str, labels: list[str],
-           add: Sequence[CaseRecord] = (), keep: set[str] | None = None) -> Path:
+           add: Sequence[CaseRecord] = (), keep: set[str] | None = None,
+           extra: Callable[[h5py.File], None] | None = None) -> Path:
     """Rewrite the whole study with the cases ``add`` committed (replacing same ids),
     its rows sorted by id; ``keep`` (ids) drops every other old case, e.g. those no
-    longer in the sweep. A new file renamed over the old one: O(size of the study)."""
+    longer in the sweep. A new file renamed over the old one: O(size of the study).
+    ``extra(f)`` writes groups of its own into the new file before the rename (an
+    optimisation's trial table), so that they are replaced in the same step."""
     path = Path(path)
     new_ids = {r.id for r in add}
 
@@ -235,6 +238,8 @@ def commit(path: str | os.PathLike, name: str, sweep_yaml: str, labels: list[str
             _write_case(cases, r)
         rows.sort(key=lambda r: r["id"])  # the same cases give the same file, whatever order they finished in
         _write_table(f, rows, labels)
+        if extra is not None:
+            extra(f)
 
     def write(tmp: str):
         with h5py.File(tmp, "w", libver=_LIBVER) as f:

@@ -46,12 +46,18 @@ def load_sweep(path: str | os.PathLike) -> LoadedSweep:
         sweep = Sweep.model_validate(source.data)
     except pydantic.ValidationError as exc:
         raise from_validation_error(exc, source, model=Sweep) from None
-    if sweep.base is not None:
-        base_path = (path.parent / sweep.base) if not Path(sweep.base).is_absolute() else Path(sweep.base)
-        base_data, base_dir = load_yaml(base_path).data, base_path.parent
-    else:
-        base_data, base_dir = sweep.scenario, path.parent
+    base_data, base_dir = base_scenario(path, sweep.base, sweep.scenario)
     return LoadedSweep(sweep, source, path.read_text(), base_data, base_dir)
+
+
+def base_scenario(path: Path, base: str | None, inline: dict | None) -> tuple[dict, Path]:
+    """The base scenario's data and folder of a sweep or study file at ``path``: the file
+    ``base`` (relative to ``path``'s folder), else the ``inline`` scenario."""
+    if base is not None:
+        base_path = (path.parent / base) if not Path(base).is_absolute() else Path(base)
+        return load_yaml(base_path).data, base_path.parent
+    assert inline is not None  # the schemas give base or scenario
+    return inline, path.parent
 
 
 def cases_of(ls: LoadedSweep) -> list[Case]:

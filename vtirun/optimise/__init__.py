@@ -1,0 +1,1 @@
+"""Design optimisation of a scenario with optuna: the study file, its metrics, the loop."""
