@@ -11,7 +11,8 @@ from vtirun.post.solution import postprocess
 from vtirun.solver.coupled import solve
 
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
-CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml") if not p.stem.endswith("_sweep") and not p.stem.startswith("bearer_"))
+CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml") if not p.stem.endswith("_sweep")
+                 and not p.stem.startswith(("bearer_", "optimise_")))
 SWEEPS = sorted(CONFIG_DIR.glob("*_sweep.yaml"))
 
 

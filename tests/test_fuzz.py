@@ -144,6 +144,8 @@ def shipped_configs() -> list[Path]:
 
 
 def kind_of(doc: dict) -> str:
+    if "variables" in doc and "objectives" in doc:
+        return "optimise"
     if "axes" in doc:
         return "sweep"
     if "bearer" in doc:
@@ -430,6 +432,8 @@ def command(kind: str, target: Path) -> list[str]:
         return ["sweep", str(target), "--list"]
     if kind == "bearer":
         return ["bearer", str(target)]
+    if kind == "optimise":
+        return ["optimise", str(target), "--check"]
     return ["validate", str(target)]
 
 

@@ -21,13 +21,15 @@ runner = CliRunner()
 
 
 def kind_of(data: dict) -> str:
+    if "variables" in data and "objectives" in data:
+        return "optimise"
     return "sweep" if "axes" in data else "bearer" if "bearer" in data and "cases" in data else "scenario"
 
 
 @pytest.fixture(scope="module")
 def validators() -> dict:
     out = {}
-    for kind in ("scenario", "sweep", "bearer"):
+    for kind in ("scenario", "sweep", "bearer", "optimise"):
         res = runner.invoke(app, ["schema", kind])
         assert res.exit_code == 0, res.output
         schema = json.loads(res.stdout)
@@ -37,7 +39,7 @@ def validators() -> dict:
 
 
 def test_every_kind_of_shipped_file_is_there():
-    assert {kind_of(yaml.safe_load(p.read_text())) for p in CONFIGS} == {"scenario", "sweep", "bearer"}
+    assert {kind_of(yaml.safe_load(p.read_text())) for p in CONFIGS} == {"scenario", "sweep", "bearer", "optimise"}
 
 
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.name)

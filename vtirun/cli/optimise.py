@@ -63,13 +63,16 @@ def _outputs(ls, rows, folder: Path) -> list[Path]:
 @app.command()
 def optimise(
     study_file: Annotated[Path, typer.Argument(help="optimisation study YAML file", dir_okay=False)],
-    output: Annotated[Path, typer.Option("-o", "--output", help="HDF5 study file of the trials", dir_okay=False)],
+    output: Annotated[Path | None, typer.Option("-o", "--output", help="HDF5 study file of the trials",
+                                                dir_okay=False)] = None,
     jobs: Annotated[int, typer.Option("-j", "--jobs", min=1, help="parallel worker processes")] = 1,
     backend: Annotated[Backend, typer.Option(help="loky (this machine) or dask")] = "loky",  # type: ignore[assignment]
     scheduler: Annotated[str | None, typer.Option(help="dask scheduler address; none starts a local cluster")] = None,
     results_dir: Annotated[Path | None, typer.Option("--results", help="folder for the best design(s) and the "
                                                      "plots (default: the output's name without .h5)",
                                                      file_okay=False)] = None,
+    check: Annotated[bool, typer.Option("--check", help="check the study and its base scenario, print the design "
+                                        "space and stop")] = False,
 ):
     """Search the study's design space (optuna, ask-and-tell) and store every trial (resumable).
 
@@ -88,6 +91,11 @@ def optimise(
         ls = load_study(study_file)
     except ScenarioError as exc:
         fail(str(exc))
+    if check:
+        typer.echo(_described(ls, study_file))
+        return
+    if output is None:
+        fail("give the study file with -o/--output (or --check to only check the study)")
     if not output.parent.exists():
         fail(f"{output}: folder {output.parent} does not exist")
     folder = results_dir or output.with_suffix("")
@@ -122,6 +130,25 @@ def optimise(
         typer.echo(f"{what} {r.number}: {design}; " + ", ".join(_shown(o, r) for o in st.objectives))
         what = "  trial" if len(st.objectives) > 1 else what
     typer.echo("wrote " + ", ".join(str(p) for p in written))
+
+
+def _described(ls, study_file: Path) -> str:
+    """The design space, cases, aims and budget of a checked study, in words."""
+    from vtirun.optimise.design import corners, shown
+
+    st = ls.study
+    lines = [f"{study_file}: valid — {st.trials} trials in batches of {st.batch}, sampler {st.sampler.kind}, "
+             f"seed {st.seed}; {st.trials * len(st.cases)} runs at most"]
+    for v in st.variables:
+        ends = [shown(v, x) for x in corners(v)]
+        kind = ("choice of " + ", ".join(ends) if v.values is not None else
+                f"{ends[0]} to {ends[1]}, {v.range.spacing if v.range else ''}{', integer' if v.integer else ''}")
+        lines.append(f"  variable {v.label} ({v.path}): {kind}")
+    lines += [f"  case {c.name} (weight {c.weight:g}): {c.set or 'the base scenario'}" for c in st.cases]
+    lines += [f"  {o.direction} {o.label}, {o.over_cases} over the cases" for o in st.objectives]
+    lines += [f"  constraint {c.label}: " + " and ".join(f"{w} {getattr(c, w)}" for w in ("min", "max")
+                                                       if getattr(c, w) is not None) for c in st.constraints]
+    return "\n".join(lines)
 
 
 def _shown(o, r) -> str:

@@ -17,6 +17,7 @@ class Kind(str, Enum):
     scenario = "scenario"
     sweep = "sweep"
     bearer = "bearer"
+    optimise = "optimise"
 
 
 @app.command()
@@ -25,7 +26,7 @@ def schema(
     output: Annotated[Path | None, typer.Option("-o", "--output", help="JSON file (default: print it)",
                                                 dir_okay=False)] = None,
 ):
-    """The JSON Schema of scenario, sweep or bearer-study files, for editors.
+    """The JSON Schema of scenario, sweep, bearer-study or optimisation-study files, for editors.
 
     An editor's YAML language server given it completes and describes the keys (units
     first) and marks misspelt keys; see the README for the one-line modeline."""

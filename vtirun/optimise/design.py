@@ -165,7 +165,7 @@ def limit(c: Constraint, which: str) -> float | None:
 def _metric_problem(m: Objective | Constraint) -> str | None:
     assert m.metric is not None
     if m.metric not in METRICS:
-        guess = difflib.get_close_matches(m.metric, list(METRICS), n=1)
+        guess = difflib.get_close_matches(m.metric, list(METRICS), n=1, cutoff=0.5)
         hint = f" (did you mean {guess[0]!r}?)" if guess else ""
         return f"unknown metric {m.metric!r}{hint}; the metrics are {', '.join(METRICS)}"
     if m.metric == "settlement" and m.law is None:
@@ -193,6 +193,9 @@ def check(ls: LoadedStudy) -> None:
         problems.add(("base",) if st.base else ("scenario",), f"the base scenario is not valid: "
                      f"{format_path(loc)}: {msg}")
         problems.raise_if_any()
+    _check_names(st, problems)
+    if st.sampler.kind == "cmaes" and len(st.objectives) > 1:
+        problems.add(("sampler", "kind"), "cmaes optimises one objective; use nsga2 or tpe for several")
     for i, v in enumerate(st.variables):
         _check_path(problems, ("variables", i, "path"), v.path, base_si)
         if v.range is not None:
@@ -218,6 +221,17 @@ def check(ls: LoadedStudy) -> None:
                 problems.add(("constraints", j, which), str(exc))
     problems.raise_if_any()
     _check_corners(ls, problems)
+
+
+def _check_names(st: Study, problems: _Problems) -> None:
+    """Each variable, case, objective and constraint has a name of its own (a column of the tables)."""
+    groups: dict[str, list] = {"variables": st.variables, "cases": st.cases, "objectives": st.objectives,
+                               "constraints": st.constraints}
+    for kind, items in groups.items():
+        labels = [getattr(i, "label", getattr(i, "name", None)) for i in items]
+        for j, x in enumerate(labels):
+            if x in labels[:j]:
+                problems.add((kind, j), f"the name {x!r} is used twice; give each a distinct name")
 
 
 def _check_path(problems: _Problems, where: tuple, path: str, base_si: dict) -> None:

@@ -56,25 +56,20 @@ def trial_seed(seed: int, number: int) -> int:
     return int(np.random.SeedSequence([seed, number]).generate_state(1)[0])
 
 
-def _constraints_of(frozen) -> list[float]:
-    return list(frozen.user_attrs.get("constraints", []))
-
-
 def make_sampler(st: Study, seed: int):
     """A fresh optuna sampler of the study's kind, seeded with ``seed``."""
     import optuna
 
-    s = st.sampler
-    constrained = _constraints_of if st.constraints else None
+    s = st.sampler  # constraints reach TPE and NSGA-II through Trial.set_constraint (optuna >= 5)
     if s.kind == "random":
         return optuna.samplers.RandomSampler(seed=seed)
     if s.kind == "cmaes":
         return optuna.samplers.CmaEsSampler(seed=seed, n_startup_trials=s.startup_trials,
                                             warn_independent_sampling=False)
     if s.kind == "nsga2":
-        return optuna.samplers.NSGAIISampler(seed=seed, population_size=s.population, constraints_func=constrained)
+        return optuna.samplers.NSGAIISampler(seed=seed, population_size=s.population)
     return optuna.samplers.TPESampler(seed=seed, n_startup_trials=s.startup_trials, multivariate=True,
-                                      constant_liar=st.batch > 1, constraints_func=constrained)
+                                      constant_liar=st.batch > 1)
 
 
 @dataclass(frozen=True)
@@ -108,29 +103,29 @@ def _ask(ls: ds.LoadedStudy, opt_study, number: int, dists: dict) -> _Asked:
     return _Asked(number, trial, design, cases)
 
 
-def _run(ls: ds.LoadedStudy, store: TrialStore, todo: list[tuple[str, Case]], jobs: int, backend: str,
-         scheduler: str | None, steps_dir: str | None, progressed: Callable[[], None]) -> dict[str, study.CaseRecord]:
-    """Run the (progress key, case) pairs in parallel, committing each case as it finishes."""
+def _run(ls: ds.LoadedStudy, store: TrialStore, todo: list[tuple[str, Case]], backend: str,
+         steps_dir: str | None, progressed: Callable[[], None]) -> dict[str, study.CaseRecord]:
+    """Run the (progress key, case) pairs in parallel (on the backend in force), committing
+    each case as it finishes."""
     from joblib import Parallel, delayed
 
     out: dict[str, study.CaseRecord] = {}
     if not todo:
         return out
-    with _backend(backend, scheduler, jobs):
-        parent = os.getpid() if backend == "loky" else None
-        steps = steps_dir if backend == "loky" else None
-        calls = (delayed(run_case)(key, c.data, str(ls.base_dir), False, parent, steps) for key, c in todo)
-        meta = dict(todo)
-        for rec in Parallel(return_as="generator_unordered")(calls):
-            c = meta[rec.id]
-            si = c.scenario.model_dump(mode="python")
-            values = {v.label: _si_value(si, v.path) for v in ls.study.variables}
-            values["case"] = np.nan
-            rec = study.CaseRecord(**{**rec.__dict__, "id": c.id,
-                                      "params": {k: str(v) for k, v in c.params.items()}, "values": values})
-            store.add_case(rec)  # in place: a kill loses only the cases in flight
-            out[c.id] = rec
-            progressed()
+    parent = os.getpid() if backend == "loky" else None
+    steps = steps_dir if backend == "loky" else None
+    calls = (delayed(run_case)(key, c.data, str(ls.base_dir), False, parent, steps) for key, c in todo)
+    meta = dict(todo)
+    for rec in Parallel(return_as="generator_unordered")(calls):
+        c = meta[rec.id]
+        si = c.scenario.model_dump(mode="python")
+        values = {v.label: _si_value(si, v.path) for v in ls.study.variables}
+        values["case"] = np.nan
+        rec = study.CaseRecord(**{**rec.__dict__, "id": c.id,
+                                  "params": {k: str(v) for k, v in c.params.items()}, "values": values})
+        store.add_case(rec)  # in place: a kill loses only the cases in flight
+        out[c.id] = rec
+        progressed()
     return out
 
 
@@ -227,7 +222,7 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
     done = store.done()
     directions = [optuna.study.StudyDirection.MINIMIZE if o.direction == "minimise" else
                   optuna.study.StudyDirection.MAXIMIZE for o in st.objectives]
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _backend(backend, scheduler, jobs):  # one pool (or cluster) for every batch
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         opt_study = optuna.create_study(directions=directions, sampler=make_sampler(st, st.seed))
         dists = {v.label: distribution(v) for v in st.variables}
@@ -255,7 +250,7 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
                 if a.error:
                     counted[0] += n_cases - 1
                     tick()
-            fresh = _run(ls, store, list(todo.values()), jobs, backend, scheduler, steps_dir, tick)
+            fresh = _run(ls, store, list(todo.values()), backend, steps_dir, tick)
             done |= {i for i, r in fresh.items() if r.status == "ok"}
             evaluated += len(fresh)
             reused += sum(len(a.cases) for a in asked) - len(fresh)
@@ -269,7 +264,8 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
                     failed.append((a.number, row.error))
                     opt_study.tell(a.trial, state=TrialState.FAIL)
                     continue
-                a.trial.set_user_attr("constraints", violations)
+                for con, v in zip(st.constraints, violations):
+                    a.trial.set_constraint(con.label, v)
                 opt_study.tell(a.trial, values)
     store.finish()  # one rewrite: rows sorted, so the same trials give the same file
     rows = sorted(store.rows, key=lambda r: r.number)

@@ -139,14 +139,6 @@ class Study(Strict):
     def _form(self):
         if (self.base is None) == (self.scenario is None):
             raise ValueError("give either base (a scenario file) or scenario (inline)")
-        for kind, items in (("variables", self.variables), ("cases", self.cases), ("objectives", self.objectives),
-                            ("constraints", self.constraints)):
-            labels = [getattr(i, "label", getattr(i, "name", None)) for i in items]
-            twice = next((x for x in labels if labels.count(x) > 1), None)
-            if twice is not None:
-                raise ValueError(f"{kind}: the name {twice!r} is used twice; give each a distinct name")
-        if self.sampler.kind == "cmaes" and len(self.objectives) > 1:
-            raise ValueError("sampler cmaes optimises one objective; use nsga2 or tpe for several")
         return self
 
 
