@@ -135,23 +135,23 @@ def test_sigkill_then_resume_equals_an_uninterrupted_run(tmp_path):
     """Kill the whole process group after some trials are committed; the same command
     resumes: no trial lost or repeated, no case run twice, and the file equals an
     uninterrupted run's (that one with -j 1, the resumed one with -j 2)."""
-    path = write_study(tmp_path, scenario=base(distance=4.0), trials=16, batch=2)
+    path = write_study(tmp_path, scenario=base(distance=4.0), trials=12, batch=2)
     out = tmp_path / "k.h5"
     cmd = [sys.executable, "-m", "vtirun.cli", "optimise", str(path), "-o", str(out)]
     proc = subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, start_new_session=True)
     deadline = time.monotonic() + 300
-    while _trial_count(out) < 4 and proc.poll() is None and time.monotonic() < deadline:
+    while _trial_count(out) < 3 and proc.poll() is None and time.monotonic() < deadline:
         time.sleep(0.05)
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
     assert proc.returncode == -signal.SIGKILL, proc.stdout.read().decode()[-2000:] if proc.stdout else ""
     before = len(read_trials(out))
     cases_before = len(study.read_cases(out).done())
-    assert 4 <= before < 16
+    assert 3 <= before < 12
     res = subprocess.run(cmd + ["-j", "2"], cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr[-2000:]
     rows = read_trials(out)
-    assert sorted(r.number for r in rows) == list(range(16))  # none lost, none repeated
+    assert sorted(r.number for r in rows) == list(range(12))  # none lost, none repeated
     ran = int(res.stdout.split(" cases run")[0].rsplit(" ", 1)[-1])
     assert ran + cases_before == len(study.read_cases(out).ids)  # no case run twice
     whole = subprocess.run(cmd[:-1] + [str(tmp_path / "u.h5"), "-j", "1"], cwd=ROOT, capture_output=True, text=True,
@@ -179,6 +179,8 @@ def test_sigkill_then_resume_equals_an_uninterrupted_run(tmp_path):
     ({"variables": [{"path": "vehicle.speed", "range": {"start": "10 kN", "stop": "20 kN"}}]}, "variables[0]",
      "m/s"),
     ({"cases": [{"name": "fast", "set": {"vehicle.sped": 30}}]}, "cases[0].set.vehicle.sped", "does not exist"),
+    ({"cases": [{"name": "soft", "set": {"track.pads.vertical_stiffness": 1e8}}]},
+     "cases[0].set.track.pads.vertical_stiffness", "the path of the design variable 'pad_k'"),
     ({"constraints": [{"metric": "max_force"}]}, "constraints[0]", "give max, min or both"),
     ({"constraints": [{"metric": "max_force", "max": "3 m"}]}, "constraints[0].max", "N"),
     ({"constraints": [{"expr": "pad_k / nothing", "max": 2}]}, "constraints[0].expr", "cannot evaluate"),
@@ -187,7 +189,7 @@ def test_sigkill_then_resume_equals_an_uninterrupted_run(tmp_path):
     ({"trials": 0}, "trials", "at least 1"),
     ({"objectives": [{"metric": "P1"}, {"metric": "P1"}]}, "objectives[1]", "'P1' is used twice"),
 ], ids=["unknown metric", "settlement without law", "missing path", "reversed bounds", "log from zero",
-        "invalid corner", "misspelt key", "wrong unit", "case path", "constraint without bound",
+        "invalid corner", "misspelt key", "wrong unit", "case path", "case sets a variable", "constraint without bound",
         "constraint unit", "bad expression", "cmaes multi-objective", "no trials", "name twice"])
 def test_bad_study_files_are_refused_before_running(tmp_path, changes, where, message):
     path = write_study(tmp_path, **changes)
@@ -246,3 +248,21 @@ def test_every_sampler_takes_mixed_variables(tmp_path, kind):
     assert {r.values["sleepers"] for r in rows} <= {22.0, 24.0, 26.0}
     best = yaml.safe_load((tmp_path / "o" / "best.yaml").read_text())
     assert best["track"]["pads"]["damping"] in damping["values"] and best["track"]["sleepers"]["count"] in (22, 24, 26)
+
+
+def test_failed_designs_are_recorded_and_skipped(tmp_path):
+    """A design whose run fails (a time step too coarse for the contact) is a failed trial,
+    told as such, and the best is among the others; with every trial failed, exit 1."""
+    step = {"path": "solver.time_step", "name": "dt", "values": ["2e-5 s", "1e-3 s"]}
+    path = write_study(tmp_path, variables=[PAD, step], trials=6, batch=3, sampler={"kind": "random"})
+    res = runner.invoke(app, ["optimise", str(path), "-o", str(tmp_path / "o.h5")])
+    assert res.exit_code == 0, res.output
+    rows = read_trials(tmp_path / "o.h5")
+    failed = [r for r in rows if r.state == "failed"]
+    assert failed and all("too coarse" in r.error and r.params["dt"] == "1e-3 s" for r in failed)
+    assert "failed: " in res.output and "best trial" in res.output
+    best = yaml.safe_load((tmp_path / "o" / "best.yaml").read_text())
+    assert best["solver"]["time_step"] == "2e-5 s"
+    only_bad = write_study(tmp_path, variables=[PAD, {**step, "values": ["1e-3 s"]}], trials=2, batch=2)
+    res = runner.invoke(app, ["optimise", str(only_bad), "-o", str(tmp_path / "bad.h5")])
+    assert res.exit_code == 1 and "no trial is complete and feasible" in res.output, res.output

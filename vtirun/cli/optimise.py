@@ -69,7 +69,7 @@ def optimise(
     backend: Annotated[Backend, typer.Option(help="loky (this machine) or dask")] = "loky",  # type: ignore[assignment]
     scheduler: Annotated[str | None, typer.Option(help="dask scheduler address; none starts a local cluster")] = None,
     results_dir: Annotated[Path | None, typer.Option("--results", help="folder for the best design(s) and the "
-                                                     "plots (default: the output's name without .h5)",
+                                                     "plots (default: the output's name without its suffix)",
                                                      file_okay=False)] = None,
     check: Annotated[bool, typer.Option("--check", help="check the study and its base scenario, print the design "
                                         "space and stop")] = False,
@@ -98,7 +98,7 @@ def optimise(
         fail("give the study file with -o/--output (or --check to only check the study)")
     if not output.parent.exists():
         fail(f"{output}: folder {output.parent} does not exist")
-    folder = results_dir or output.with_suffix("")
+    folder = results_dir or (output.with_suffix("") if output.suffix else output.with_name(f"{output.name}_results"))
     if folder.exists() and not folder.is_dir():
         fail(f"{folder}: not a folder (give the results folder with --results)")
     st = ls.study

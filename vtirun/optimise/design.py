@@ -203,9 +203,13 @@ def check(ls: LoadedStudy) -> None:
                 bounds(v)
             except ValueError as exc:
                 problems.add(("variables", i, "range"), str(exc))
+    varied = {v.path: v.label for v in st.variables}
     for k, case in enumerate(st.cases):
         for path in case.set:
             _check_path(problems, ("cases", k, "set", path), path, base_si)
+            if path in varied:
+                problems.add(("cases", k, "set", path), f"is the path of the design variable {varied[path]!r}: "
+                             "the case would override every design's value")
     named: list[tuple[str, int, Objective | Constraint]] = [("objectives", j, o) for j, o in enumerate(st.objectives)]
     named += [("constraints", j, c) for j, c in enumerate(st.constraints)]
     for group, j, m in named:
