@@ -21,7 +21,7 @@ from conftest import plain_line
 from typer.testing import CliRunner
 
 from vtirun.cli import app
-from vtirun.io import study
+from vtirun.io import hdf5, study
 from vtirun.io.trials import read_trials
 from vtirun.optimise import results
 from vtirun.optimise.loop import trial_seed
@@ -55,8 +55,8 @@ def write_study(folder: Path, **changes) -> Path:
 
 
 @pytest.fixture(scope="module")
-def dense(tmp_path_factory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Pad stiffness [N/m], P1 and P2 [N] of the dense sweep."""
+def dense(tmp_path_factory) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Pad stiffness [N/m], P1 and P2 [N] and static rail deflection [m] of the dense sweep."""
     folder = tmp_path_factory.mktemp("dense")
     axis = {**PAD, "range": {**PAD["range"], "num": N_SWEEP}}
     path = folder / "sweep.yaml"
@@ -69,11 +69,13 @@ def dense(tmp_path_factory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     ids = [t.ids[i] for i in order]
     p1 = np.array([METRICS["P1"].value(summaries[i], "", None) for i in ids])
     p2 = np.array([METRICS["P2"].value(summaries[i], "", None) for i in ids])
-    return k, p1, p2
+    z = np.array([METRICS["static_deflection"].value(summaries[i], hdf5.scenario_text(folder / "dense.h5", i), None)
+                  for i in ids])
+    return k, p1, p2, z
 
 
 def test_best_pad_stiffness_agrees_with_a_dense_sweep(tmp_path, dense):
-    k, p1, _ = dense
+    k, p1, _, _ = dense
     best_k = k[np.argmin(p1)]
     assert LOW * STEP < best_k < HIGH / STEP  # an interior minimum: the test can fail
     res = runner.invoke(app, ["optimise", str(write_study(tmp_path)), "-o", str(tmp_path / "opt.h5"), "-j", "2"])
@@ -102,7 +104,7 @@ def test_best_pad_stiffness_agrees_with_a_dense_sweep(tmp_path, dense):
 
 
 def test_multi_objective_front_is_non_dominated_and_covers_the_sweeps(tmp_path, dense):
-    k, p1, p2 = dense
+    k, p1, p2, _ = dense
     sweep_front = results.non_dominated(np.column_stack([p1, p2]))
     assert 2 <= sweep_front.sum() < N_SWEEP  # a real trade-off between P1 and P2
     path = write_study(tmp_path, objectives=[{"metric": "P1"}, {"metric": "P2"}], trials=24, batch=6)
@@ -122,6 +124,29 @@ def test_multi_objective_front_is_non_dominated_and_covers_the_sweeps(tmp_path, 
         assert np.any(np.all(mine <= s * 1.01, axis=1)), (s, mine)
     assert (tmp_path / "mo" / "pareto.png").is_file()
     assert len(list((tmp_path / "mo").glob("pareto_*_trial_*.yaml"))) == len(front)
+
+
+def test_a_static_deflection_limit_moves_the_best_to_its_boundary(tmp_path, dense):
+    """Minimise P1 with the static rail deflection at most 1.2 mm: the unconstrained best
+    (about 52 kN/mm, 1.3 mm) is infeasible, and the optimiser's best agrees with the dense
+    sweep's best feasible pad stiffness within one sweep step."""
+    k, p1, _, z = dense
+    assert np.all(np.diff(z) < 0)  # stiffer pads deflect less
+    limit = 1.2e-3
+    assert z[np.argmin(p1)] > limit  # the constraint binds: the test can fail
+    feasible = z <= limit
+    best_k = k[feasible][np.argmin(p1[feasible])]
+    path = write_study(tmp_path, constraints=[{"metric": "static_deflection", "max": "1.2 mm"}])
+    res = runner.invoke(app, ["optimise", str(path), "-o", str(tmp_path / "c.h5"), "-j", "2"])
+    assert res.exit_code == 0, res.output
+    from vtirun.optimise.spec import Study
+
+    st = Study.model_validate(yaml.safe_load(path.read_text()))
+    rows = read_trials(tmp_path / "c.h5")
+    (best,) = results.best(st, rows)
+    assert best.feasible and best.constraints["static_deflection"] <= limit
+    assert abs(math.log(best.values["pad_k"] / best_k)) < math.log(STEP), (best.values, best_k)
+    assert any(not r.feasible for r in rows)
 
 
 def _trial_count(path: Path) -> int:

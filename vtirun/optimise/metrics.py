@@ -58,6 +58,38 @@ def _settlement(s: RunSummary, text: str, law: str | None) -> float:
     return float(np.nanmax(r)) if np.isfinite(r).any() else np.nan
 
 
+def _travel(sc) -> tuple[float, float]:
+    """From where to where [m] the wheels (or the load) of a scenario travel."""
+    mover = sc.vehicle if sc.vehicle is not None else sc.load
+    start = sc.vehicle.start if sc.vehicle is not None else mover.position
+    offsets = [w.x for w in sc.vehicle.wheelsets] if sc.vehicle is not None else [0.0]
+    distance = sc.solver.distance if sc.solver.distance is not None else mover.speed * (sc.solver.duration or 0.0)
+    return start + min(offsets), start + max(offsets) + distance
+
+
+def _static_deflection(s: RunSummary, text: str, _law: str | None) -> float:
+    """Largest static rail deflection [m]: the largest static wheel load alone at each
+    sleeper and mid-bay the wheels pass over, on either rail, over the static point
+    stiffness of the track there (its vertical model; the other wheels' loads not added)."""
+    from vtirun.build.checker import Checker
+    from vtirun.build.track import build_track
+    from vtirun.config import load
+    from vtirun.model.receptance import static_stiffness
+
+    sc = load.loads(text, "the case")[0]
+    check = Checker(None)
+    track, _ = build_track(sc.track, sc.solver.elements_per_bay, check)
+    check.raise_if_any()
+    x = np.asarray(track.sleeper_x)
+    xs = np.sort(np.concatenate([x, (x[:-1] + x[1:]) / 2]))
+    a, b = _travel(sc)
+    xs = xs[(xs >= a) & (xs <= b)]
+    if not xs.size:
+        return np.nan
+    k = min(float(static_stiffness(track, rail, xs).min()) for rail in (0, 1))
+    return float(np.max(s.static_wheel_load)) / k
+
+
 def _case(name: str) -> Callable[[RunSummary, str, str | None], float]:
     return lambda s, _text, _law: float(CASE_METRICS[name][0](s))
 
@@ -82,6 +114,8 @@ METRICS: dict[str, Metric] = {
                                "largest sleeper-end displacement in the loaded span"),
     "max_acceleration": Metric(_envelope("max_acceleration"), "m/s^2", "m/s^2", 1.0,
                                "largest sleeper-end acceleration in the loaded span"),
+    "static_deflection": Metric(_static_deflection, "m", "mm", 1e3, "largest static rail deflection under the "
+                                "largest static wheel load alone, at the sleepers and mid-bays the wheels pass over"),
     "rail_seat_force": Metric(_rail_seat, "N", "kN", 1e-3, "largest rail-seat (pad) force in the loaded span"),
     "settlement": Metric(_settlement, "m", "mm", 1e3, "largest settlement along the loaded span by the named law "
                          "(over 100 days of the case's traffic, or 1e6 passes without one)"),
