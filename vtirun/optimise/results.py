@@ -62,7 +62,10 @@ def trials_table(st: Study, rows: list[TrialRow], marked: set[int]) -> Table:
     """One row per trial: the design, the objectives and constraints (display units),
     state and feasibility; ``marked`` trials (the best, the front) flagged."""
     rows = sorted(rows, key=lambda r: r.number)
-    cols: dict[str, np.ndarray] = {"trial": np.array([r.number for r in rows])}
+    cols: dict[str, np.ndarray] = {"trial": np.array([r.number for r in rows]),
+                                   "best": np.array(["*" if r.number in marked else "" for r in rows], dtype=object),
+                                   "state": np.array([r.state for r in rows], dtype=object),
+                                   "feasible": np.array(["yes" if r.feasible else "no" for r in rows], dtype=object)}
     cols.update({v.label: np.array([r.params.get(v.label, "") for r in rows], dtype=object) for v in st.variables})
     units, scale = {}, {}
     for items in (st.objectives, st.constraints):
@@ -71,9 +74,6 @@ def trials_table(st: Study, rows: list[TrialRow], marked: set[int]) -> Table:
                                       for r in rows], float)
             if m.metric is not None:
                 units[m.label], scale[m.label] = METRICS[m.metric].shown, METRICS[m.metric].scale
-    cols["feasible"] = np.array(["yes" if r.feasible else "no" for r in rows], dtype=object)
-    cols["state"] = np.array([r.state for r in rows], dtype=object)
-    cols["best"] = np.array(["*" if r.number in marked else "" for r in rows], dtype=object)
     what = "the best feasible trial" if len(st.objectives) == 1 else "the Pareto front of the feasible trials"
     aims = ", ".join(f"{o.direction} {o.label} ({o.over_cases} over {len(st.cases)} case"
                      f"{'s' if len(st.cases) > 1 else ''})" for o in st.objectives)
