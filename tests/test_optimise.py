@@ -100,6 +100,7 @@ def test_best_pad_stiffness_agrees_with_a_dense_sweep(tmp_path, dense):
     assert table.exit_code == 0 and len(table.stdout.strip().splitlines()) == 17, table.output
     assert runner.invoke(app, ["table", "forces", str(tmp_path / "opt.h5"), "--by", "case"]).exit_code == 0
     assert runner.invoke(app, ["report", str(tmp_path / "opt.h5"), "-o", str(tmp_path / "rep")]).exit_code == 0
+    assert "<h2>Trials</h2>" in (tmp_path / "rep" / "index.html").read_text()
     assert {p.name for p in (tmp_path / "opt").glob("*.png")} == {"history.png", "importance.png"}
 
 
@@ -291,3 +292,15 @@ def test_failed_designs_are_recorded_and_skipped(tmp_path):
     only_bad = write_study(tmp_path, variables=[PAD, {**step, "values": ["1e-3 s"]}], trials=2, batch=2)
     res = runner.invoke(app, ["optimise", str(only_bad), "-o", str(tmp_path / "bad.h5")])
     assert res.exit_code == 1 and "no trial is complete and feasible" in res.output, res.output
+
+
+@pytest.mark.slow
+def test_shipped_example_runs_with_two_jobs(tmp_path):
+    """configs/optimise_pad_trackbed.yaml end to end (32 runs, about a minute on two cores):
+    a Pareto front of feasible designs, each written as a valid scenario."""
+    res = runner.invoke(app, ["optimise", str(ROOT / "configs" / "optimise_pad_trackbed.yaml"), "-o",
+                              str(tmp_path / "ex.h5"), "-j", "2"])
+    assert res.exit_code == 0, res.output
+    front = sorted((tmp_path / "ex").glob("pareto_*.yaml"))
+    assert len(front) >= 2
+    assert all(runner.invoke(app, ["validate", str(p)]).exit_code == 0 for p in front)

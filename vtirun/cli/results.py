@@ -131,8 +131,23 @@ def report(
         t, summaries = study_summaries(result_file, "report")
         sample = next(iter(summaries))
         uses, traffic = laws_and_traffic(result_file, summaries[sample], None, sample)
-        page = rp.study_page(result_file.name, t, summaries, uses, traffic, hdf5.scenario_text(result_file, sample))
+        page = rp.study_page(result_file.name, t, summaries, uses, traffic, hdf5.scenario_text(result_file, sample),
+                             _trials_table(result_file))
     typer.echo(f"wrote {write_report(output, page)}")
+
+
+def _trials_table(result_file: Path):
+    """An optimisation's trials table (vtirun optimise), or None for a sweep's study."""
+    from vtirun.io import hdf5
+    from vtirun.io.trials import is_optimisation, read_trials
+    from vtirun.optimise import results
+    from vtirun.optimise.spec import stored_study
+
+    if not is_optimisation(result_file, "report"):
+        return None
+    st = stored_study(hdf5.datasets(result_file, ["sweep"], "report")["sweep"].item(), str(result_file))
+    rows = read_trials(result_file, "report")
+    return results.trials_table(st, rows, {r.number for r in results.best(st, rows)})
 
 
 @app.command()

@@ -103,10 +103,11 @@ def settle_page(h) -> str:
     return page(f"vtirun settlement report: {h.name}", sections, h.scenario_yaml)
 
 
-def study_page(name: str, cases, summaries: dict, uses, traffic, scenario_yaml: str) -> str:
+def study_page(name: str, cases, summaries: dict, uses, traffic, scenario_yaml: str, trials=None) -> str:
     """The report of a study: the cases' forces, P2 and the largest ballast force against
     the first swept parameter, and settlement when ``uses`` is given. ``cases`` is the
-    study's table of cases (:func:`vtirun.io.study.read_all`)."""
+    study's table of cases (:func:`vtirun.io.study.read_all`); ``trials`` (a Table) an
+    optimisation's trials, shown first."""
     import numpy as np
 
     from vtirun.post import plots
@@ -128,4 +129,5 @@ def study_page(name: str, cases, summaries: dict, uses, traffic, scenario_yaml: 
                     xs, ys, f"{first} [SI]", f"{metric} [{unit}]", f"{metric} against {first}", f)))
     if uses:
         items.append(table_html(st.study_table(t.ids, t.status, t.params, summaries, uses, traffic)))
-    return page(f"vtirun study report: {name}", [("Cases", items)], scenario_yaml)
+    sections = [("Trials", [table_html(trials)])] if trials is not None else []
+    return page(f"vtirun study report: {name}", sections + [("Cases", items)], scenario_yaml)
