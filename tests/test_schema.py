@@ -58,6 +58,8 @@ def test_shipped_files_validate(validators, path):
         contact={"model": "3d"}), ["contact", "model"]),
     ("ch7_stationary_sweep.yaml", lambda d: d["axes"][0].update(pth=d["axes"][0].pop("path")), ["axes", 0]),
     ("bearer_table_6_2.yaml", lambda d: d["bearer"].update(lenght=d["bearer"].pop("length")), ["bearer"]),
+    ("optimise_pad_trackbed.yaml", lambda d: d["variables"][0].update(pth=d["variables"][0].pop("path")),
+     ["variables", 0]),
 ])
 def test_misspelt_key_or_bad_value_is_refused(validators, path, edit, where):
     data = yaml.safe_load((ROOT / "configs" / path).read_text())

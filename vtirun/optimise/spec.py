@@ -10,7 +10,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 #: most design variables, operating cases, objectives and constraints of one study
 MAX_ITEMS = 50
 #: most trials of one study (each costs a run per operating case)
-MAX_TRIALS = 100_000
+MAX_TRIALS = 10_000
 
 
 class Strict(BaseModel):
