@@ -42,7 +42,8 @@ def _outputs(ls, rows, folder: Path) -> list[Path]:
     sign = 1.0 if o.direction == "minimise" else -1.0
     best = np.minimum.accumulate(np.where(ok, sign * value, np.inf)) * sign
     written.append(op.history(trial, value, ok, np.where(np.isfinite(best), best, np.nan),
-                              f"{o.label} [{m.shown}]", f"{st.name}: {o.direction} {o.label}",
+                              f"{o.label} [{m.shown}]", f"{st.name}: {o.direction} {o.label}"
+                              + (f" (the first of {len(st.objectives)} objectives)" if len(st.objectives) > 1 else ""),
                               folder / "history.png"))
     if len(st.objectives) > 1 and ok.any():
         o2 = st.objectives[1]
