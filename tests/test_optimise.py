@@ -304,3 +304,18 @@ def test_shipped_example_runs_with_two_jobs(tmp_path):
     front = sorted((tmp_path / "ex").glob("pareto_*.yaml"))
     assert len(front) >= 2
     assert all(runner.invoke(app, ["validate", str(p)]).exit_code == 0 for p in front)
+
+
+def test_more_trials_reuse_the_first(tmp_path):
+    """Raising trials and running again: the first trials' designs come back (same seed and
+    batch), are found in the file, and only the new trials run."""
+    out = tmp_path / "o.h5"
+    small = write_study(tmp_path, trials=4, batch=2, sampler={"kind": "random"})
+    assert runner.invoke(app, ["optimise", str(small), "-o", str(out)]).exit_code == 0
+    first = {r.number: r.sample for r in read_trials(out)}
+    more = write_study(tmp_path, trials=6, batch=2, sampler={"kind": "random"})
+    res = runner.invoke(app, ["optimise", str(more), "-o", str(out)])
+    assert res.exit_code == 0 and "6 trials; 2 cases run, 4 found in the file" in res.output, res.output
+    rows = read_trials(out)
+    assert sorted(r.number for r in rows) == list(range(6))
+    assert all(first[r.number] == r.sample for r in rows if r.number in first)
