@@ -64,34 +64,35 @@ def _name(label: str) -> str:
     return label.replace("/", "|")
 
 
-def _cells(r: TrialRow) -> dict[str, object]:
-    """Column path -> the row's value."""
-    out: dict[str, object] = {"number": r.number, "state": r.state, "error": r.error, "cases": " ".join(r.cases),
-                              "feasible": int(r.feasible)}
+def _cells(r: TrialRow) -> dict[str, tuple[str, object]]:
+    """Column path -> (the label it shows, the row's value)."""
+    out: dict[str, tuple[str, object]] = {
+        "number": ("number", r.number), "state": ("state", r.state), "error": ("error", r.error),
+        "cases": ("cases", " ".join(r.cases)), "feasible": ("feasible", int(r.feasible))}
     for g in _GROUPS:
         for label, v in getattr(r, g).items():
-            out[f"{g}/{_name(label)}"] = v
+            out[f"{g}/{_name(label)}"] = (label, v)
     return out
 
 
 def _create(f: h5py.File, first: TrialRow) -> h5py.Group:
+    """The /trials group with empty extendible columns for the fields of ``first``."""
     g = f.create_group("trials")
-    for path, value in _cells(first).items():
-        text = isinstance(value, str)
-        ds = g.create_dataset(path, shape=(0,), maxshape=(None,), chunks=(_CHUNK,),
-                              dtype=_TEXT if text else (np.int64 if path in ("number", "feasible") else float))
-        label = path.split("/", 1)[-1]
-        ds.attrs["label"] = next((k for k in getattr(first, path.split("/")[0], {}) if _name(k) == label), label) \
-            if "/" in path else path
-        if path.split("/")[0] in ("objectives", "constraints", "values"):
-            ds.attrs["unit"] = first.units.get(ds.attrs["label"], "SI")
+    for path, (label, value) in _cells(first).items():
+        kind = _TEXT if isinstance(value, str) else np.int64 if path in ("number", "feasible") else float
+        ds = g.create_dataset(path, shape=(0,), maxshape=(None,), chunks=(_CHUNK,), dtype=kind)
+        ds.attrs["label"] = label
+        group = path.split("/")[0]
+        # every dataset has a unit (as in run files); a sample is in its range's own unit
+        ds.attrs["unit"] = first.units.get(label, "") if group in ("objectives", "constraints") else \
+            "SI" if group == "values" else ""
     return g
 
 
 def _append(f: h5py.File, r: TrialRow) -> None:
     g = f["trials"] if "trials" in f else _create(f, r)
     n = g["number"].shape[0]
-    for path, value in _cells(r).items():
+    for path, (_, value) in _cells(r).items():
         ds = g[path]
         ds.resize((n + 1,))
         ds[n] = value
