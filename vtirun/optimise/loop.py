@@ -206,6 +206,33 @@ def _check_replay(stored: TrialRow, row: TrialRow, path: Path) -> None:
                          "optuna; write to a new file")
 
 
+def _todo(asked: list[_Asked], done: set[str], n_cases: int, tick: Callable[[int], None]) -> list[tuple[str, Case]]:
+    """The (progress key, case) pairs of a batch to run: each case not in the file yet, once;
+    the others are counted as done at once."""
+    todo: dict[str, tuple[str, Case]] = {}
+    for a in asked:
+        for k, c in enumerate(a.cases):
+            if c.id in done or c.id in todo:
+                tick(1)
+            else:
+                todo[c.id] = (f"t{a.number}c{k}", c)
+        if a.error:  # an invalid design has no cases to run
+            tick(n_cases)
+    return list(todo.values())
+
+
+def _tell(st: Study, opt_study, a: _Asked, values: list[float] | None, violations: list[float]) -> None:
+    """Tell optuna the trial's objectives and constraint values (<= 0: holds), or its failure."""
+    from optuna.trial import TrialState
+
+    if values is None:
+        opt_study.tell(a.trial, state=TrialState.FAIL)
+        return
+    for c, v in zip(st.constraints, violations):
+        a.trial.set_constraint(c.label, v)
+    opt_study.tell(a.trial, values)
+
+
 def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend: str = "loky",
              scheduler: str | None = None, progress: Callable[[int, int], None] | None = None,
              steps_dir: str | None = None) -> Report:
@@ -213,7 +240,6 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
     ``progress(done, total)`` counts cases (designs x operating cases); the progress keys
     of running cases are "t<trial>c<case>" (vtirun.io.progress_files in ``steps_dir``)."""
     import optuna
-    from optuna.trial import TrialState
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     st, path = ls.study, Path(out)
@@ -231,8 +257,8 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
         evaluated = reused = 0
         failed: list[tuple[int, str]] = []
 
-        def tick():
-            counted[0] += 1
+        def tick(n: int = 1):
+            counted[0] += n
             if progress:
                 progress(counted[0], total)
 
@@ -240,17 +266,8 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
             progress(0, total)
         for start in range(0, st.trials, st.batch):
             asked = [_ask(ls, opt_study, n, dists) for n in range(start, min(start + st.batch, st.trials))]
-            todo: dict[str, tuple[str, Case]] = {}
-            for a in asked:
-                for k, c in enumerate(a.cases):
-                    if c.id in done or c.id in todo:
-                        tick()
-                    else:
-                        todo[c.id] = (f"t{a.number}c{k}", c)
-                if a.error:
-                    counted[0] += n_cases - 1
-                    tick()
-            fresh = _run(ls, store, list(todo.values()), backend, steps_dir, tick)
+            todo = _todo(asked, done, n_cases, tick)
+            fresh = _run(ls, store, todo, backend, steps_dir, tick)
             done |= {i for i, r in fresh.items() if r.status == "ok"}
             evaluated += len(fresh)
             reused += sum(len(a.cases) for a in asked) - len(fresh)
@@ -262,11 +279,7 @@ def optimise(ls: ds.LoadedStudy, out: str | os.PathLike, jobs: int = 1, backend:
                     store.add_trial(row)
                 if values is None:
                     failed.append((a.number, row.error))
-                    opt_study.tell(a.trial, state=TrialState.FAIL)
-                    continue
-                for con, v in zip(st.constraints, violations):
-                    a.trial.set_constraint(con.label, v)
-                opt_study.tell(a.trial, values)
+                _tell(st, opt_study, a, values, violations)
     store.finish()  # one rewrite: rows sorted, so the same trials give the same file
     rows = sorted(store.rows, key=lambda r: r.number)
     return Report(st.trials, evaluated, reused, failed, rows)
