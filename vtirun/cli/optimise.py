@@ -19,16 +19,15 @@ def _outputs(ls, rows, folder: Path) -> list[Path]:
     import numpy as np
 
     from vtirun.io.text import write_text
+    from vtirun.io.trials import results_folder
     from vtirun.optimise import results
     from vtirun.optimise.metrics import METRICS
     from vtirun.post import optimise_plots as op
 
     st = ls.study
-    folder.mkdir(exist_ok=True)
+    folder = results_folder(folder)
     written = []
     chosen = results.best(st, rows)
-    for old in folder.glob("pareto_*.yaml"):  # an earlier run's front is replaced, not mixed in
-        old.unlink()
     if len(st.objectives) == 1 and chosen:
         written.append(write_text(folder / "best.yaml", results.scenario_text(ls, chosen[0])))
     for k, r in enumerate(chosen if len(st.objectives) > 1 else []):

@@ -174,4 +174,14 @@ class TrialStore:
         self.cases = study.Appender(self.path, self.name, self.text, self.labels)
 
 
-__all__ = ["RunFileError", "TrialRow", "TrialStore", "is_optimisation", "read_trials"]
+def results_folder(folder: str | os.PathLike) -> Path:
+    """The folder for an optimisation's best designs and plots, created if need be, with an
+    earlier run's Pareto-front scenarios removed (a new front replaces the old, not mixed in)."""
+    folder = Path(folder)
+    folder.mkdir(exist_ok=True)
+    for old in folder.glob("pareto_*_trial_*.yaml"):
+        old.unlink()
+    return folder
+
+
+__all__ = ["RunFileError", "TrialRow", "TrialStore", "is_optimisation", "read_trials", "results_folder"]
