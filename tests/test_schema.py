@@ -21,13 +21,15 @@ runner = CliRunner()
 
 
 def kind_of(data: dict) -> str:
+    if "variables" in data and "objectives" in data:
+        return "optimise"
     return "sweep" if "axes" in data else "bearer" if "bearer" in data and "cases" in data else "scenario"
 
 
 @pytest.fixture(scope="module")
 def validators() -> dict:
     out = {}
-    for kind in ("scenario", "sweep", "bearer"):
+    for kind in ("scenario", "sweep", "bearer", "optimise"):
         res = runner.invoke(app, ["schema", kind])
         assert res.exit_code == 0, res.output
         schema = json.loads(res.stdout)
@@ -37,7 +39,7 @@ def validators() -> dict:
 
 
 def test_every_kind_of_shipped_file_is_there():
-    assert {kind_of(yaml.safe_load(p.read_text())) for p in CONFIGS} == {"scenario", "sweep", "bearer"}
+    assert {kind_of(yaml.safe_load(p.read_text())) for p in CONFIGS} == {"scenario", "sweep", "bearer", "optimise"}
 
 
 @pytest.mark.parametrize("path", CONFIGS, ids=lambda p: p.name)
@@ -56,6 +58,8 @@ def test_shipped_files_validate(validators, path):
         contact={"model": "3d"}), ["contact", "model"]),
     ("ch7_stationary_sweep.yaml", lambda d: d["axes"][0].update(pth=d["axes"][0].pop("path")), ["axes", 0]),
     ("bearer_table_6_2.yaml", lambda d: d["bearer"].update(lenght=d["bearer"].pop("length")), ["bearer"]),
+    ("optimise_pad_trackbed.yaml", lambda d: d["variables"][0].update(pth=d["variables"][0].pop("path")),
+     ["variables", 0]),
 ])
 def test_misspelt_key_or_bad_value_is_refused(validators, path, edit, where):
     data = yaml.safe_load((ROOT / "configs" / path).read_text())
