@@ -1,4 +1,4 @@
-"""Benchmarks. `python scripts/bench.py [core|long|sweep|sweep-scale|frf|3d|tables|all]` (default core).
+"""Benchmarks. `python scripts/bench.py [core|long|sweep|sweep-scale|frf|3d|tables|multirate|all]` (default core).
 
 core: the plain-line case of the core-engine issue.
 
@@ -69,6 +69,20 @@ wheelsets for one step, timed in a compiled loop on the run's own arrays; wall_s
 includes building the run's contact table (about 3 s; the warm-up run's table covers a
 shorter path, so a new one is built unless an earlier bench left it in the cache).
 
+multirate [scenario.yaml ...]: issue 15 item 2, the fine time step throughout
+(solver.coarse_time_step: none) against multi-rate stepping (auto) on the core case (a
+dipped joint at 30 m of the 40 m) or on each scenario file given; whole runs (prepare,
+solve, post-process, not writing) in turns, the best of three each after a warm-up turn;
+one line per case, the last of the core case's alone:
+
+    bench_multirate: case=NAME fine_steps=N steps=N fine_s=X multirate_s=X ratio=X p1_dev=X p2_dev=X envelope_dev=X
+
+ratio = fine_s / multirate_s; the *_dev are the largest relative deviations of the
+multi-rate run's P1, P2 and sleeper-end envelopes (displacement, ballast force; ends of
+the loaded span) from the fine run's.
+
+Every other mode runs the fine step throughout (coarse_time_step: none): they time the step.
+
 In core and 3d, wall_s is one whole `simulate` call (preparation, static start,
 factorisation, step loop, post-processing; not writing) after a warm-up run that loads
 the compiled step loop.
@@ -112,7 +126,8 @@ def scenario(distance: float = 40.0) -> Scenario:
             "car_body": {"mass": "16000 kg", "secondary": {"stiffness": "0.5 kN/mm", "damping": "10 kN*s/m"}},
         },
         "excitation": {"kind": "dipped_joint", "position": "30 m", "dip_angle": "10 mrad"},
-        "solver": {"time_step": "2e-5 s", "distance": f"{distance} m"},
+        # the benchmarks of the step take it throughout (multirate compares the two)
+        "solver": {"time_step": "2e-5 s", "distance": f"{distance} m", "coarse_time_step": "none"},
     })
 
 
@@ -208,11 +223,58 @@ def bench_frf() -> str:
     return f"bench_frf: dofs={tr.ndof} freqs={freqs.size} wall_s={time.perf_counter() - t0:.2f}"
 
 
+def bench_multirate(paths: list[str], rounds: int = 3) -> list[str]:
+    """Fine step throughout against multi-rate (coarse_time_step auto) on the core case,
+    or on the scenario files ``paths``: whole runs (prepare, solve, post-process) in
+    turns, the best of ``rounds`` each, after a warm-up of each."""
+    import warnings
+
+    from vtirun.config import load
+    from vtirun.runner import run
+
+    def case(mode, path):
+        if path is None:
+            sc, source, base = scenario(), None, None
+        else:
+            sc, source = load.load(Path(path))
+            base = Path(path).parent
+        return sc.model_copy(update={"solver": sc.solver.model_copy(update={"coarse_time_step": mode})}), source, base
+
+    lines = []
+    for path in paths or [None]:
+        best, res = {"none": np.inf, "auto": np.inf}, {}
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # a scenario's own warnings, twice per turn
+            for turn in range(rounds + 1):
+                for mode in best:
+                    sc, source, base = case(mode, path)
+                    t0 = time.perf_counter()
+                    prep = prepare(sc, source, base)
+                    res[mode] = run(sc, prep, "")
+                    if turn:  # the first turn warms up
+                        best[mode] = min(best[mode], time.perf_counter() - t0)
+        fine, mr = res["none"], res["auto"]
+        dev = {k: float(np.max(np.abs(getattr(mr, k) - getattr(fine, k)) / np.abs(getattr(fine, k)), initial=0.0))
+               for k in ("p1", "p2")}
+        ends = fine.loaded_ends()
+        env = max(float(np.max(np.abs(mr.envelopes[k][ends] - fine.envelopes[k][ends]) / np.abs(fine.envelopes[k][ends]),
+                               initial=0.0)) for k in ("max_displacement", "max_ballast_force"))
+        name = "core" if path is None else Path(path).stem
+        lines.append(f"bench_multirate: case={name} fine_steps={fine.time.size - 1} steps={mr.time.size - 1} "
+                     f"fine_s={best['none']:.3f} multirate_s={best['auto']:.3f} ratio={best['none'] / best['auto']:.2f} "
+                     f"p1_dev={dev['p1']:.2e} p2_dev={dev['p2']:.2e} envelope_dev={env:.2e}")
+        print(lines[-1], flush=True)
+    return lines
+
+
 def main() -> int:
     which = sys.argv[1] if len(sys.argv) > 1 else "core"
-    if which not in ("core", "long", "sweep", "sweep-scale", "frf", "3d", "tables", "all"):
-        print("usage: bench.py [core|long|sweep|sweep-scale|frf|3d|tables|all]")
+    if which not in ("core", "long", "sweep", "sweep-scale", "frf", "3d", "tables", "multirate", "all"):
+        print("usage: bench.py [core|long|sweep|sweep-scale|frf|3d|tables|multirate [scenario.yaml ...]|all]")
         return 2
+    if which == "multirate":
+        bench_multirate(sys.argv[2:])
+        return 0
     lines = []
     if which in ("core", "all"):
         lines.append(bench_core())
@@ -247,6 +309,7 @@ def scenario_3d(distance: float = 40.0) -> tuple[Scenario, Path]:
     sl["count"] = 80
     sl["mass"] = sl["mass"] + [sl["mass"][-1]] * (80 - len(sl["mass"]))
     doc["solver"]["distance"] = f"{distance} m"
+    doc["solver"]["coarse_time_step"] = "none"
     return Scenario.model_validate(doc), path
 
 
@@ -475,7 +538,7 @@ def scenario_long(irregularity: Path, steps: int = LONG_STEPS) -> Scenario:
         },
         "excitation": {"kind": "measured", "file": str(irregularity), "columns": {"left": "left", "right": "right"},
                        "scale": 0.001},
-        "solver": {"time_step": "5e-5 s", "duration": f"{steps * LONG_DT} s"},
+        "solver": {"time_step": "5e-5 s", "duration": f"{steps * LONG_DT} s", "coarse_time_step": "none"},
     })
 
 

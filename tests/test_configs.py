@@ -37,8 +37,8 @@ def test_shipped_scenario_runs(path):
         # the run starts in equilibrium: the first 5 ms fluctuate no more than the rest of
         # the run, where the sleeper passing sets the level (a drop would exceed it)
         dev = np.abs(result.contact_force / result.static_wheel_load - 1).max(axis=1)
-        n = int(5e-3 / sc.solver.time_step)
-        assert dev[:n].max() <= 1.1 * dev[n:].max() + 0.005
+        early = result.time < 5e-3  # by time: a multi-rate run's steps vary
+        assert dev[early].max() <= 1.1 * dev[~early].max() + 0.005
     assert 1e-4 < result.envelopes["max_displacement"].max() < 5e-3  # sleepers move 0.1-5 mm
 
 

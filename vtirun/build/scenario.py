@@ -3,6 +3,7 @@ for 3-D runs, the profile contact, with the checks that need them built."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -11,6 +12,7 @@ from typing import cast
 import numpy as np
 
 from vtirun import limits
+from vtirun.build import multirate
 from vtirun.build.checker import Checker
 from vtirun.build.checks import (
     check_lateral_start,
@@ -99,7 +101,9 @@ def prepare(sc: schema.Scenario, source: YamlSource | None = None, base_dir: Pat
         conditionally_stable=sv.allow_conditionally_stable)
     if three_d and np.any(lateral0 != 0):
         check_lateral_start(sc, problem, check)
-    return Prepared(problem, irr, wheel_load)
+    rates = multirate.plan(sc, problem, irr, check)
+    check.raise_if_any()
+    return Prepared(dataclasses.replace(problem, multirate=rates), irr, wheel_load)
 
 
 def _steps(sv: schema.Solver, speed: float, check: Checker) -> int:

@@ -30,7 +30,15 @@ def validate(scenario: ScenarioPath):
     sc, source, prep = prepared(scenario)
     p = prep.problem
     typer.echo(f"{scenario}: valid — {p.track.ndof} track DOFs, {p.vehicle.n_dof} vehicle DOFs, "
-               f"{p.vehicle.n_wheels} wheels, {p.n_steps} steps of {p.newmark.dt:g} s")
+               f"{p.vehicle.n_wheels} wheels, {_steps(p)}")
+
+
+def _steps(p) -> str:
+    """The run's time steps in words."""
+    if p.multirate is None:
+        return f"{p.n_steps} steps of {p.newmark.dt:g} s"
+    return (f"{p.n_steps * p.newmark.dt:g} s in steps of {p.newmark.dt:g} s near the excitations and "
+            f"{p.multirate.factor * p.newmark.dt:g} s away from them (multi-rate)")
 
 
 @app.command()

@@ -16,7 +16,18 @@ import numbers
 from collections.abc import Mapping
 from typing import Annotated, Any, Literal
 
-from pydantic import AfterValidator, BaseModel, BeforeValidator, ConfigDict, Discriminator, Field, Tag, model_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Discriminator,
+    Field,
+    Tag,
+    ValidationInfo,
+    field_validator,
+    model_validator,
+)
 
 from vtirun import limits as _limits
 from vtirun.units import FORCE_OR_MASS, Q, excerpt
@@ -547,8 +558,61 @@ def _as_list(value):
     return [value] if isinstance(value, dict) else value
 
 
+class FineZone(Strict):
+    """A stretch of track [start, end] where every wheel runs at the fine time step."""
+
+    start: Q("m", description="track x where the zone starts")
+    end: Q("m", description="track x where it ends")
+
+    @model_validator(mode="after")
+    def _order(self):
+        if not self.end > self.start:
+            raise ValueError(f"end = {self.end:g} m must be past start = {self.start:g} m")
+        return self
+
+
+def _coarse_step(value):
+    """'auto', 'none' or a time step [s] (a quantity)."""
+    if isinstance(value, str) and value.strip().lower() in ("auto", "none"):
+        return value.strip().lower()
+    return _COARSE_QUANTITY(value)
+
+
+def _quantity(unit: str, **bounds):
+    """A converter of one value to the Q(unit, **bounds) field type."""
+    from pydantic import TypeAdapter
+
+    adapter = TypeAdapter(Q(unit, **bounds))
+    return adapter.validate_python
+
+
+_COARSE_QUANTITY = _quantity("s", gt=0)
+
+
 class Solver(Strict):
     time_step: Q("s", ge=1e-9, description="at least 1 ns (the contact needs about 5e-5 s)") = 2e-5
+    coarse_time_step: Annotated[
+        Literal["auto", "none"] | float, BeforeValidator(_coarse_step, json_schema_input_type=str | float)
+    ] = Field("auto", description="multi-rate time stepping: the time step away from the excitations (time_step "
+                                  "near them and wherever a wheel is in a fine zone); 'auto' chooses it from the "
+                                  "scenario, 'none' runs time_step throughout; a quantity must be a whole multiple of "
+                                  "time_step")
+    fine_zones: list[FineZone] = Field([], description="stretches of track run at time_step besides those chosen "
+                                                       "from the excitations")
+
+    @field_validator("coarse_time_step")
+    @classmethod
+    def _whole_multiple(cls, value, info: ValidationInfo):
+        fine = info.data.get("time_step")
+        if not isinstance(value, float) or fine is None:
+            return value
+        ratio = value / fine
+        if ratio < 1.0 - 1e-9:
+            raise ValueError(f"{value:g} s is shorter than time_step = {fine:g} s")
+        if abs(ratio - round(ratio)) > 1e-6 * ratio:
+            raise ValueError(f"{value:g} s is not a whole multiple of time_step = {fine:g} s: use "
+                             f"{math.floor(ratio) * fine:g} s or {math.ceil(ratio) * fine:g} s, or 'auto' or 'none'")
+        return value
     distance: Q("m", gt=0, description="distance the vehicle travels") | None = None
     duration: Q("s", gt=0, description="simulated time, instead of a distance") | None = None
     gamma: float = Field(0.5, ge=0, le=1, description="Newmark gamma (the thesis's alpha)")

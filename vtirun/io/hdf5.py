@@ -5,7 +5,7 @@ Layout (every dataset has a ``unit`` attribute; ``""`` for counts and indices)::
     /                      attrs: format, vtirun_version, name, created_utc,
                                   six_foot_side, filter_cutoff [Hz]
     /scenario              the scenario YAML text
-    /time                  (n_t,) s
+    /time                  (n_t,) s            each step's time (a multi-rate run's steps vary)
     /wheels/x              (n_t, n_w) m        wheel positions along the track
     /wheels/contact_force  (n_t, n_w) N        raw Hertz force
     /wheels/contact_force_filtered             low-pass filtered (the P2 basis)
@@ -34,7 +34,7 @@ Layout (every dataset has a ``unit`` attribute; ``""`` for counts and indices)::
     /summary/bearers/{node_sleeper, node_y, max_deflection, min_deflection}  (n_bn,)
                     /{element_sleeper, element_y, max_moment, min_moment, max_stress,
                       min_stress}  (n_be,)    beam bearers only
-    /histories/time        (n_h,) s            every `decimation` steps
+    /histories/time        (n_h,) s            every `decimation` steps (of the coarse step: round(decimation / m))
     /histories/end_displacement, ballast_force, pad_force  (n_h, n_s, 2)
     /diagnostics/iterations (n_t,)             Newton iterations per step; attrs: timings
 

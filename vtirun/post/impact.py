@@ -33,6 +33,20 @@ def lowpass(force: np.ndarray, dt: float, cutoff: float, order: int = 4) -> np.n
     return signal.sosfiltfilt(sos, force, axis=0)
 
 
+def lowpass_at(t: np.ndarray, force: np.ndarray, dt: float, cutoff: float) -> np.ndarray:
+    """:func:`lowpass` of samples (n,) or (n, m) at times t (n,) [s] that are whole
+    multiples of dt [s] but need not be uniform (a multi-rate run): the samples are
+    interpolated linearly onto the grid of dt, filtered there and read back at t, so
+    that where the samples are every dt the result is that of :func:`lowpass`."""
+    grid = np.rint(np.asarray(t, float) / dt).astype(np.int64)
+    if grid.size < 2 or np.all(np.diff(grid) == 1):
+        return lowpass(force, dt, cutoff)
+    full = np.arange(grid[0], grid[-1] + 1)
+    f = np.asarray(force, float)
+    dense = np.interp(full, grid, f) if f.ndim == 1 else np.stack([np.interp(full, grid, c) for c in f.T], axis=1)
+    return lowpass(dense, dt, cutoff)[grid - grid[0]]
+
+
 @dataclass(frozen=True)
 class Impact:
     """P1, P2 [N] and the times they occur [s] after the event time t_event [s]."""

@@ -70,8 +70,11 @@ def contact_force(result, wheel: int, path: Path) -> Path:
 
 def spectrum(result, wheel: int, path: Path) -> Path:
     """Amplitude spectrum of the dynamic part of a wheel's contact force (Fig. 5.19)."""
-    f = result.contact_force[:, wheel] - result.contact_force[:, wheel].mean()
-    dt = result.time[1] - result.time[0]
+    t = result.time
+    dt = float(np.min(np.diff(t)))
+    # a multi-rate run's steps vary: the spectrum of the force on the grid of its fine step
+    f = np.interp(np.arange(t[0], t[-1] + 0.5 * dt, dt), t, result.contact_force[:, wheel])
+    f = f - f.mean()
     amp = 2 * np.abs(np.fft.rfft(f * np.hanning(f.size))) / f.size
     freq = np.fft.rfftfreq(f.size, dt)
     fig, ax = plt.subplots(figsize=(8, 4))

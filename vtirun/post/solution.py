@@ -14,10 +14,10 @@ from vtirun.build import Prepared
 from vtirun.config.schema import Scenario
 from vtirun.contact import damage
 from vtirun.linalg import banded
-from vtirun.post.impact import impact, lowpass
+from vtirun.post.impact import impact, lowpass_at
 from vtirun.result import Result
 from vtirun.solver import contact3d
-from vtirun.solver.coupled import Solution
+from vtirun.solver.coupled import Solution, wheel_positions
 from vtirun.solver.static import quasi_static_envelope
 
 
@@ -25,12 +25,14 @@ def static_ballast_envelope(p, sol: Solution, spacing: float = 0.01) -> np.ndarr
     """F_b,stat per sleeper end (2 n_s,) [N]: the largest ballast force under the static
     wheel loads moved along the run's path in steps of ``spacing`` [m]."""
     tr, vm = p.track, p.vehicle
-    every = max(1, int(round(spacing / (p.speed * p.newmark.dt)))) if p.speed > 0 else sol.wheel_x.shape[0]
+    every = max(1, int(round(spacing / (p.speed * p.newmark.dt)))) if p.speed > 0 else p.n_steps + 1
+    # every-th step of the fine time step (of a multi-rate run too, whose steps vary)
+    x = wheel_positions(p, np.arange(0, p.n_steps + 1, every) * p.newmark.dt)
     idx, coef = tr.sleeper_end_map()
     fac = sol.static_factor if sol.static_factor is not None else banded.factorize(tr.stiffness)
     return quasi_static_envelope(
         fac, idx, coef, tr.bed_k.ravel(),
-        tr.contact_vectors, vm.wheel_rail, sol.wheel_x[::every],
+        tr.contact_vectors, vm.wheel_rail, x,
         sol.static_force if p.applied is None else p.applied_static)
 
 
@@ -38,7 +40,7 @@ def postprocess(sc: Scenario, prep: Prepared, sol: Solution, text: str) -> Resul
     out = sc.output
     p = prep.problem
     dt = p.newmark.dt
-    filtered = lowpass(sol.contact_force, dt, out.filter_cutoff)
+    filtered = lowpass_at(sol.time, sol.contact_force, dt, out.filter_cutoff)
     rows = []
     contact = contact_histories(sol, sc.contact.shear_yield) if sol.contact is not None else None
     for w in range(p.vehicle.n_wheels):

@@ -224,6 +224,12 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     args = _run_structures(p, fac, nl, start)
     out = args["out"]
     t_setup = time.perf_counter() - t0 - t_static
+    if p.multirate is not None:
+        from vtirun.solver import multirate  # it builds on this module's helpers
+
+        if multirate.has_coarse(p):
+            return multirate.solve(p, k_fac, fac, nl, start, args, progress, chunk,
+                                   {"static_s": t_static, "setup_s": t_setup})
     t1 = time.perf_counter()
     n_steps = p.n_steps
     for first in range(0, n_steps + 1, chunk):
@@ -238,7 +244,7 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     time_ = np.arange(n_steps + 1) * p.newmark.dt
     hist_steps = np.arange(out.end_z.shape[0]) * p.decimation
     return Solution(
-        time=time_, wheel_x=_wheel_positions(p, time_), contact_force=out.force, wheel_z=out.wheel_z,
+        time=time_, wheel_x=wheel_positions(p, time_), contact_force=out.force, wheel_z=out.wheel_z,
         rail_z=out.rail_z, irregularity=args["wheels"].irregularity, time_hist=time_[hist_steps], end_z=out.end_z,
         ballast_force=out.end_f, pad_force=out.pad_f, envelope=dict(zip(ENVELOPES, out.env_end)),
         pad_force_max=out.env_pad[rows.PAD_MAX_F], static_force=start.state.force, iterations=out.iterations,
@@ -293,9 +299,21 @@ def _start_state(p: Problem, k_fac, nl: supports.NonlinearSprings) -> _Start:
     return _Start(s0, r0, v_t, v_v, a_t, a_v)
 
 
-def _wheel_positions(p: Problem, time_: np.ndarray) -> np.ndarray:
+def wheel_positions(p: Problem, time_: np.ndarray) -> np.ndarray:
     """(n_t, n_w) [m] each wheel's position at the times time_ (n_t,) [s]."""
     return p.start_x + p.vehicle.wheel_x[None, :] + p.speed * time_[:, None]
+
+
+def _wheel_inputs(p: Problem, time_: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The irregularity under each wheel (n_t, n_w) [m] at the times time_ (n_t,) [s],
+    ramped in over the lead-in, and the applied forces (n_t, n_w) [N] (or (0, n_w))."""
+    vm = p.vehicle
+    wheel_x = wheel_positions(p, time_)
+    eta = p.irregularity(np.broadcast_to(vm.wheel_rail, wheel_x.shape).ravel(), wheel_x.ravel()).reshape(wheel_x.shape)
+    eta = np.ascontiguousarray(eta * lead_in_ramp(p.speed * time_, p.lead_in)[:, None])
+    given = (np.ascontiguousarray(p.applied(time_), dtype=float) if p.applied is not None
+             else np.zeros((0, vm.n_wheels)))
+    return eta, given
 
 
 def _renumber(fac):
@@ -330,12 +348,7 @@ def _run_structures(p: Problem, fac, nl: supports.NonlinearSprings, start: _Star
     ``fac`` the factor of the effective stiffness."""
     tr, vm, nmk, s0 = p.track, p.vehicle, p.newmark, start.state
     perm, pidx = fac.perm, _renumber(fac)
-    time_ = np.arange(p.n_steps + 1) * nmk.dt
-    wheel_x = _wheel_positions(p, time_)
-    eta = p.irregularity(np.broadcast_to(vm.wheel_rail, wheel_x.shape).ravel(), wheel_x.ravel()).reshape(wheel_x.shape)
-    eta = np.ascontiguousarray(eta * lead_in_ramp(p.speed * time_, p.lead_in)[:, None])
-    given = (np.ascontiguousarray(p.applied(time_), dtype=float) if p.applied is not None
-             else np.zeros((0, vm.n_wheels)))
+    eta, given = _wheel_inputs(p, np.arange(p.n_steps + 1) * nmk.dt)
     wheels = make(Wheels, x0=np.ascontiguousarray(p.start_x + vm.wheel_x), speed=p.speed, rail=vm.wheel_rail,
                   irregularity=eta, k_hertz=np.asarray(p.k_hertz, float), given_force=given,
                   force=s0.force.copy())
@@ -428,11 +441,14 @@ def _check_start(p: Problem, s0: static.StaticState) -> None:
                            "of the scenario (a zero or infinite value makes the static system singular)")
 
 
-def _failure(p: Problem, status: np.ndarray, force: np.ndarray) -> NumericalFailure:
-    """The error for the kernel's failure status (code, wheel, step), with the likely cause."""
-    vm, dt = p.vehicle, p.newmark.dt
+def _failure(p: Problem, status: np.ndarray, force: np.ndarray, t0: float = 0.0, dt: float | None = None
+             ) -> NumericalFailure:
+    """The error for the kernel's failure status (code, wheel, step), with the likely
+    cause; the loop's steps of dt [s] (by default the problem's) start at t0 [s]."""
+    vm = p.vehicle
+    dt = p.newmark.dt if dt is None else dt
     code, w, step = (int(s) for s in status)
-    t = step * dt
+    t = t0 + step * dt
     if code == kernel.CONTACT_LOST:
         x = p.start_x + vm.wheel_x[2 * w] + p.speed * t
         return ContactLost(f"wheelset {w} found no rail surface under it at x = {x:.3f} m (t = {t:.4f} s): "

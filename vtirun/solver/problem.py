@@ -46,6 +46,7 @@ class Problem:
     initial_lateral: np.ndarray | None = None  # (n_ws,) wheelset lateral displacement at t = 0 [m]
     lead_in: float = 0.0  # [m] each wheel's irregularity ramps in over this distance of its travel
     conditionally_stable: bool = False  # the Newmark parameters may diverge (named in a failure)
+    multirate: "MultiRate | None" = None  # a coarse step away from the excitations, or None (newmark.dt throughout)
 
     @property
     def lead_in_steps(self) -> int:
@@ -88,3 +89,13 @@ class Contact3D:
     shear_modulus: float
     lookup: Callable[[float, float, float], np.ndarray]
     two_point: bool = False
+
+
+@dataclass(frozen=True)
+class MultiRate:
+    """Multi-rate time stepping: steps of ``factor`` times newmark.dt but for the time
+    intervals ``fine`` (n, 2) [s], where some wheel is near an excitation and the run
+    takes newmark.dt (see :mod:`vtirun.solver.multirate`)."""
+
+    factor: int
+    fine: np.ndarray
