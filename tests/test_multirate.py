@@ -15,6 +15,7 @@ from vtirun.build import multirate as build_mr
 from vtirun.build import prepare
 from vtirun.config import load
 from vtirun.config.schema import FineZone, Solver
+from vtirun.errors import ScenarioError
 from vtirun.io import hdf5
 from vtirun.post.impact import lowpass, lowpass_at
 from vtirun.runner import run
@@ -24,9 +25,9 @@ CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
 SHARED = CONFIG_DIR.parents[1] / "shared"
 #: the scenario files of single runs (the sweeps vary these; bearer_* is a static study)
 CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml") if not p.stem.endswith("_sweep") and not p.stem.startswith("bearer_"))
-#: the profile-contact runs take ~10 s a pair: slow
-SLOW = {"parametric_crossing", "uk_crossing_facing", "uk_crossing_trailing", "table_5_3_crossing",
-        "table_5_4_crossing"}
+#: the profile-contact runs on the measured crossing slices build their tables in ~30 s
+#: a pair from a cold cache: slow (parametric_crossing, 19 s cold, keeps 3-D in the default run)
+SLOW = {"uk_crossing_facing", "uk_crossing_trailing", "table_5_3_crossing", "table_5_4_crossing"}
 ENVELOPES = ("max_displacement", "max_ballast_force")
 
 
@@ -109,6 +110,13 @@ def test_schema_names_the_key():
         Solver(time_step=2e-5, distance=1.0, fine_zones=[{"start": "3 m", "end": "2 m"}])
     assert exc.value.errors()[0]["loc"] == ("fine_zones", 0)
     assert Solver(time_step=2e-5, distance=1.0, coarse_time_step="0.16 ms").coarse_time_step == pytest.approx(1.6e-4)
+
+
+def test_a_coarse_step_for_a_load_that_excites_at_every_step_is_refused():
+    for name, coarse in (("ch7_stationary_load", 2e-4), ("ch7_travelling_load", 1e-4)):
+        with pytest.raises(ScenarioError) as exc:
+            _run(CONFIG_DIR / f"{name}.yaml", coarse)
+        assert "solver.coarse_time_step" in str(exc.value) and "no coarse step" in str(exc.value)
 
 
 def test_an_explicit_zone_and_step_and_the_hdf5_time_axis(tmp_path):

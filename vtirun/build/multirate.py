@@ -37,11 +37,13 @@ def plan(sc: schema.Scenario, p: Problem, irr: excitation.Irregularity, check: C
     """The multi-rate plan of the run, or None: the fine step throughout (asked for, no
     coarse step to gain, or a load that excites the track all the time)."""
     sv, key = sc.solver, ("solver", "coarse_time_step")
-    if sv.coarse_time_step == "none" or p.speed <= 0:
+    if sv.coarse_time_step == "none":
         return None
-    if sc.load is not None and sc.load.frequency > 0:
+    still = p.speed <= 0
+    if still or (sc.load is not None and sc.load.frequency > 0):
         if isinstance(sv.coarse_time_step, float):
-            check.add(key, "a harmonic load excites the track at every step: no coarse step (use 'none')")
+            what = "a stationary load stays where it acts" if still else "a harmonic load excites the track at every step"
+            check.add(key, f"{what}: no coarse step (use 'none' or 'auto')")
         return None
     factor = _factor(sc, p)
     if factor < 2:

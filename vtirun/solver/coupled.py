@@ -401,8 +401,9 @@ def _outputs(p: Problem, n_e: int, n_p: int, n_sup: int, n_o: int, n_j: int) -> 
 
 def _check_converged(p: Problem, iterations: np.ndarray) -> None:
     """NumericalFailure when the contact Newton stopped at max_iterations in more than
-    UNCONVERGED of the steps; a warning when it did in some."""
-    n_steps = p.n_steps
+    UNCONVERGED of the steps; a warning when it did in some. iterations (n_t,): per
+    step of the run (its step 0 the static start)."""
+    n_steps = iterations.size - 1
     stuck = 0 if p.applied is not None else int(np.count_nonzero(iterations >= p.max_iterations))
     if stuck > UNCONVERGED * n_steps:
         raise NumericalFailure(f"the contact forces did not converge to the tolerance in {stuck} of {n_steps} steps "
