@@ -9,12 +9,13 @@ from pathlib import Path
 import h5py
 import numpy as np
 import pytest
+from conftest import plain_line
 from pydantic import ValidationError
 
 from vtirun.build import multirate as build_mr
 from vtirun.build import prepare
 from vtirun.config import load
-from vtirun.config.schema import FineZone, Solver
+from vtirun.config.schema import FineZone, Scenario, Solver
 from vtirun.errors import ScenarioError
 from vtirun.io import hdf5
 from vtirun.post.impact import lowpass, lowpass_at
@@ -139,3 +140,35 @@ def test_an_explicit_zone_and_step_and_the_hdf5_time_axis(tmp_path):
     back = hdf5.read(out)
     assert np.array_equal(back.time, res.time) and np.array_equal(back.time_hist, res.time_hist)
     assert np.array_equal(back.contact_force, res.contact_force)
+
+
+def test_voided_sleepers_carry_their_springs_across_step_sizes():
+    """Voids in the middle of the run (nonlinear springs: their compliance columns per step
+    size): the fine zone around them, coarse elsewhere; the springs' envelopes and events,
+    with the first closure's time, as in the fine run."""
+    res = {}
+    for mode in ("none", "auto"):
+        sc = Scenario.model_validate(plain_line(**{"track.trackbed.voids": [{"sleeper": 20, "gap": 1e-4},
+                                                                            {"sleeper": 21, "gap": 5e-5}],
+                                                   "solver.coarse_time_step": mode}))
+        prep = prepare(sc)
+        res[mode] = (prep, run(sc, prep, ""))
+    (_, fine), (prep, auto) = res["none"], res["auto"]
+    assert multirate.has_coarse(prep.problem)
+    assert np.unique(prep.problem.multirate.fine, axis=0).shape[0] == 2  # the voids', for both wheels
+    ends = fine.loaded_ends()
+    for name in ENVELOPES:
+        a, b = auto.envelopes[name][ends], fine.envelopes[name][ends]
+        assert np.all(np.abs(a - b) <= 0.01 * np.abs(b)), name
+    for name in ("lift_offs", "gap_closures"):
+        assert np.array_equal(auto.supports[name], fine.supports[name]), name
+    assert np.nansum(fine.supports["gap_closures"]) > 0
+    np.testing.assert_allclose(auto.supports["first_closure_time"], fine.supports["first_closure_time"],
+                               atol=2e-4, equal_nan=True)
+
+
+def test_auto_takes_the_fine_step_on_a_tensionless_trackbed_and_with_conditionally_stable_newmark():
+    for changes in ({"track.trackbed.tensionless": True},
+                    {"solver.gamma": 0.5, "solver.beta": 0.1, "solver.allow_conditionally_stable": True}):
+        assert prepare(Scenario.model_validate(plain_line(**changes))).problem.multirate is None
+    assert prepare(Scenario.model_validate(plain_line())).problem.multirate is not None

@@ -17,7 +17,8 @@ VOID = 20  # the sleeper under the wheel's path in the middle of the run
 
 
 def run(**changes):
-    sc = schema.Scenario.model_validate(plain_line(**changes))
+    # the fine step throughout: these runs are compared step by step (a void makes a fine zone)
+    sc = schema.Scenario.model_validate(plain_line(**{"solver.coarse_time_step": "none", **changes}))
     prep = prepare(sc)
     return prep.problem, coupled.solve(prep.problem)
 

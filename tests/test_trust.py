@@ -134,7 +134,9 @@ def test_the_wheels_start_on_smooth_rail_and_meet_the_full_irregularity(rough_ru
     np.testing.assert_allclose(eta[after, 0], full(np.zeros(after.sum(), int), r.wheel_x[after, 0]), atol=1e-12)
     # the first steps are those of the smooth track: no slope, so no start velocity from it
     smooth = simulate(Scenario.model_validate(bogie_on(path, **{"excitation": {"kind": "smooth"},
-                                                                 "solver.distance": 0.3})))
+                                                                 "solver.distance": 0.3,
+                                                                 # the rough run's fine steps (its rail is rough throughout)
+                                                                 "solver.coarse_time_step": "none"})))
     # (a start velocity from the roughness's slope, ~0.1 m/s, would move the forces by kN in a step)
     np.testing.assert_allclose(r.contact_force[:5], smooth.contact_force[:5], atol=0.5)
 

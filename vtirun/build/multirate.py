@@ -45,6 +45,13 @@ def plan(sc: schema.Scenario, p: Problem, irr: excitation.Irregularity, check: C
             what = "a stationary load stays where it acts" if still else "a harmonic load excites the track at every step"
             check.add(key, f"{what}: no coarse step (use 'none' or 'auto')")
         return None
+    if sv.coarse_time_step == "auto" and p.conditionally_stable:
+        return None  # the stable step of such Newmark parameters scales with the step: keep the given one
+    if sv.coarse_time_step == "auto" and sc.track.trackbed.tensionless:
+        # sleepers lift off ahead of and behind every wheel all along the run: coarse steps
+        # change the active set by more per step, and the contact Newton then misses its
+        # tolerance in some (7 of 2,500 steps under a heavy wheel in the tests)
+        return None
     factor = _factor(sc, p)
     if factor < 2:
         return None

@@ -1,4 +1,4 @@
-"""Vehicle-track time integration: static start, one factorisation, compiled steps."""
+"""Vehicle-track time integration: static start, one factorisation per step size, compiled steps."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ import scipy.sparse.linalg as spla
 from vtirun.errors import NumericalFailure
 from vtirun.linalg import banded
 from vtirun.model.track import PHI, TrackModel, Z
-from vtirun.solver import contact3d, kernel, rows, static, structures, supports
+from vtirun.solver import contact3d, kernel, multirate, rows, static, structures, supports
 from vtirun.solver.contact_outputs import F_ANGLE, F_GAP, F_K_H
 from vtirun.solver.newmark import Newmark
 from vtirun.solver.problem import Contact3D, Problem  # noqa: F401  (part of this module's interface)
@@ -224,12 +224,9 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
     args = _run_structures(p, fac, nl, start)
     out = args["out"]
     t_setup = time.perf_counter() - t0 - t_static
-    if p.multirate is not None:
-        from vtirun.solver import multirate  # it builds on this module's helpers
-
-        if multirate.has_coarse(p):
-            return multirate.solve(p, k_fac, fac, nl, start, args, progress, chunk,
-                                   {"static_s": t_static, "setup_s": t_setup})
+    if multirate.has_coarse(p):
+        return _solve_multirate(p, k_fac, fac, nl, start, args, progress, chunk,
+                                {"static_s": t_static, "setup_s": t_setup})
     t1 = time.perf_counter()
     n_steps = p.n_steps
     for first in range(0, n_steps + 1, chunk):
@@ -253,6 +250,79 @@ def solve(p: Problem, progress: Callable[[int, int], None] | None = None, chunk:
         contact=out.contact if p.contact3d is not None else None, static_factor=k_fac,
         timing={"static_s": t_static, "setup_s": t_setup, "loop_s": t_loop,
                 "bandwidth": float(fac.bandwidth), "ndof": float(p.track.ndof)},
+    )
+
+
+def _run_segment(p: Problem, args: dict, sizes: dict, seg: tuple[int, int, int], first: int, chunk: int,
+                 progress) -> tuple:
+    """Steps first .. n of one segment (g0, g1, m). Returns its Outputs, the times (n + 1,)
+    [s] of its steps, the irregularity under the wheels (n + 1, n_w) [m] and its history
+    decimation."""
+    g0, g1, m = seg
+    n, dt = (g1 - g0) // m, p.newmark.dt * m
+    st = sizes[m]
+    dec = p.decimation if m == 1 else max(1, round(p.decimation / m))
+    t = (g0 + m * np.arange(n + 1)) * p.newmark.dt
+    eta, given = _wheel_inputs(p, t)
+    wheels = args["wheels"]._replace(x0=np.ascontiguousarray(p.start_x + p.vehicle.wheel_x + p.speed * t[0]),
+                                     irregularity=eta, given_force=given)
+    env_start = min(max(-(-(p.lead_in_steps - g0) // m), 0), n)
+    ctl = args["ctl"]._replace(dt=dt, nm=st["nm"].constants, decimation=dec, env_start=env_start)
+    out = multirate.segment_outputs(args["out"], n, dec)
+    seg_args = {**args, "track": st["track"], "vehicle": st["vehicle"], "nl": st["nl"], "wheels": wheels,
+                "ctl": ctl, "out": out}
+    for a in range(first, n + 1, chunk):
+        b = min(a + chunk, n + 1)
+        kernel.run(**seg_args, step_start=a, step_stop=b)
+        if out.status[rows.ST_CODE] != kernel.OK:
+            raise _failure(p, out.status, out.force, t[0], dt)
+        if progress is not None:
+            progress(g0 + m * (b - 1) + 1, p.n_steps + 1)
+    return out, t, eta, dec
+
+
+def _solve_multirate(p: Problem, k_fac, fac, nl: supports.NonlinearSprings, start: _Start, args: dict,
+                     progress: Callable[[int, int], None] | None, chunk: int, timing: dict) -> Solution:
+    """:func:`solve` with multi-rate steps (p.multirate, see :mod:`vtirun.solver.multirate`):
+    args are the fine step's loop structures from the start, fac its factor, k_fac the
+    static one."""
+    assert p.multirate is not None
+    t1 = time.perf_counter()
+    run_plan = multirate.plan(p)
+    sizes = {m: multirate.per_step_size(p, fac, nl, args, m) for m in {s[2] for s in run_plan}}
+    events = args["out"].events
+    keep: dict[str, list] = {k: [] for k in ("time", "force", "wheel_z", "rail_z", "irregularity", "iterations",
+                                             "contact", "time_hist", "end_z", "end_f", "pad_f")}
+    for i, seg in enumerate(run_plan):
+        first = 0 if i == 0 else 1
+        closed = events[:, rows.EV_FIRST_CLOSURE] >= 0
+        out, t, eta, dec = _run_segment(p, args, sizes, seg, first, chunk, progress)
+        # a first closure in this segment is at its step; the run's index of it
+        new = ~closed & (events[:, rows.EV_FIRST_CLOSURE] >= 0)
+        events[new, rows.EV_FIRST_CLOSURE] += sum(a.shape[0] for a in keep["time"]) - first
+        h0 = 0 if first == 0 else 1
+        for k, a in (("time", t), ("force", out.force), ("wheel_z", out.wheel_z), ("rail_z", out.rail_z),
+                     ("irregularity", eta), ("iterations", out.iterations), ("contact", out.contact)):
+            keep[k].append(a[first:])
+        for k, a in (("end_z", out.end_z), ("end_f", out.end_f), ("pad_f", out.pad_f)):
+            keep[k].append(a[h0:])
+        keep["time_hist"].append(t[::dec][h0:out.end_z.shape[0]])
+    t_loop = time.perf_counter() - t1
+    cat = {k: np.concatenate(v) for k, v in keep.items()}
+    _check_converged(p, cat["iterations"])
+    time_ = cat["time"]
+    out = args["out"]
+    n_coarse = sum((g1 - g0) // m for g0, g1, m in run_plan if m > 1)
+    return Solution(
+        time=time_, wheel_x=wheel_positions(p, time_), contact_force=cat["force"], wheel_z=cat["wheel_z"],
+        rail_z=cat["rail_z"], irregularity=cat["irregularity"], time_hist=cat["time_hist"], end_z=cat["end_z"],
+        ballast_force=cat["end_f"], pad_force=cat["pad_f"], envelope=dict(zip(ENVELOPES, out.env_end)),
+        pad_force_max=out.env_pad[rows.PAD_MAX_F], static_force=start.state.force, iterations=cat["iterations"],
+        support_envelope=dict(zip(SUPPORT_ENVELOPES, out.env_sup)), support_events=events,
+        nonlinear_springs=nl, bearer_envelope=out.env_obs,
+        contact=cat["contact"] if p.contact3d is not None else None, static_factor=k_fac,
+        timing={**timing, "loop_s": t_loop, "bandwidth": float(fac.bandwidth), "ndof": float(p.track.ndof),
+                "coarse_steps": float(n_coarse), "steps": float(time_.size - 1)},
     )
 
 
@@ -465,7 +535,8 @@ def _failure(p: Problem, status: np.ndarray, force: np.ndarray, t0: float = 0.0,
         cause = "a wheel lost contact before it (check the irregularity and the speed)"
     else:
         cause = f"the time step ({dt:.3g} s) may be too coarse for the stiffest part of the model"
-    return Diverged(f"the run diverged at t = {t:.5f} s (step {step}): {who} became NaN, infinite or over "
+    step_of_run = int(round(t / p.newmark.dt))  # in a multi-rate run, counted in fine steps
+    return Diverged(f"the run diverged at t = {t:.5f} s (step {step_of_run}): {who} became NaN, infinite or over "
                     f"{DIVERGED:g} times the static wheel load near x = {x:.3f} m; likely cause: {cause}")
 
 

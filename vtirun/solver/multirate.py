@@ -4,8 +4,9 @@ The run is cut into segments of whole blocks of ``align`` fine steps (a multiple
 the coarse factor m and of the history decimation, so that both grids stay aligned);
 a block is fine when any of the problem's fine time intervals (some wheel near an
 excitation, :class:`vtirun.solver.problem.MultiRate`) overlaps it, and the last,
-partial block is fine. Each segment is one call of the compiled loop
-(:func:`vtirun.solver.kernel.run`) with the structures of its step size: the
+partial block is fine. :func:`vtirun.solver.coupled.solve` runs each segment as calls
+of the compiled loop (:func:`vtirun.solver.kernel.run`) with the structures of its
+step size (:func:`per_step_size`, :func:`segment_outputs`): the
 effective stiffness K + a0 M + a1 C is factored once per step size (in the fine
 factor's DOF order, so that the states carry over), the states u, v, a of the track
 and the vehicle, the contact forces, the springs' corrections and the envelopes are
@@ -21,13 +22,11 @@ every max(1, round(decimation / m)) coarse ones in coarse segments.
 from __future__ import annotations
 
 import math
-import time
-from typing import Callable
 
 import numpy as np
 
 from vtirun.linalg import banded
-from vtirun.solver import coupled, kernel, rows, supports
+from vtirun.solver import supports
 from vtirun.solver.newmark import Newmark
 from vtirun.solver.problem import Problem
 
@@ -73,7 +72,7 @@ def alignment(factor: int, decimation: int) -> int:
     return factor * decimation // math.gcd(factor, decimation)
 
 
-def _per_step_size(p: Problem, fac, nl: supports.NonlinearSprings, args: dict, m: int) -> dict:
+def per_step_size(p: Problem, fac, nl: supports.NonlinearSprings, args: dict, m: int) -> dict:
     """The structures of args (the fine step's) for steps of m fine steps, sharing every
     state array with them; the effective matrix factored once, in the fine factor's order."""
     if m == 1:
@@ -87,7 +86,7 @@ def _per_step_size(p: Problem, fac, nl: supports.NonlinearSprings, args: dict, m
     return {"track": track, "vehicle": vehicle, "nl": args["nl"]._replace(cols=cols, span=span, g=g), "nm": nmk}
 
 
-def _segment_outputs(out, n: int, decimation: int):
+def segment_outputs(out, n: int, decimation: int):
     """Outputs of a segment of n steps (histories of its own, envelopes, events and
     status shared with ``out``)."""
     nw, n_hist = out.force.shape[1], n // decimation + 1
@@ -96,75 +95,3 @@ def _segment_outputs(out, n: int, decimation: int):
                         end_z=np.zeros((n_hist, out.end_z.shape[1])), end_f=np.zeros((n_hist, out.end_f.shape[1])),
                         pad_f=np.zeros((n_hist, out.pad_f.shape[1])), iterations=np.zeros(n + 1, np.int64),
                         contact=np.zeros((n_c,) + out.contact.shape[1:]))
-
-
-def _run_segment(p: Problem, args: dict, sizes: dict, seg: tuple[int, int, int], first: int, chunk: int,
-                 progress) -> tuple:
-    """Steps first .. n of one segment (g0, g1, m). Returns its Outputs, the times (n + 1,)
-    [s] of its steps, the irregularity under the wheels (n + 1, n_w) [m] and its history
-    decimation."""
-    g0, g1, m = seg
-    n, dt = (g1 - g0) // m, p.newmark.dt * m
-    st = sizes[m]
-    dec = p.decimation if m == 1 else max(1, round(p.decimation / m))
-    t = (g0 + m * np.arange(n + 1)) * p.newmark.dt
-    eta, given = coupled._wheel_inputs(p, t)
-    wheels = args["wheels"]._replace(x0=np.ascontiguousarray(p.start_x + p.vehicle.wheel_x + p.speed * t[0]),
-                                     irregularity=eta, given_force=given)
-    env_start = min(max(-(-(p.lead_in_steps - g0) // m), 0), n)
-    ctl = args["ctl"]._replace(dt=dt, nm=st["nm"].constants, decimation=dec, env_start=env_start)
-    out = _segment_outputs(args["out"], n, dec)
-    seg_args = {**args, "track": st["track"], "vehicle": st["vehicle"], "nl": st["nl"], "wheels": wheels,
-                "ctl": ctl, "out": out}
-    for a in range(first, n + 1, chunk):
-        b = min(a + chunk, n + 1)
-        kernel.run(**seg_args, step_start=a, step_stop=b)
-        if out.status[rows.ST_CODE] != kernel.OK:
-            raise coupled._failure(p, out.status, out.force, t[0], dt)
-        if progress is not None:
-            progress(g0 + m * (b - 1) + 1, p.n_steps + 1)
-    return out, t, eta, dec
-
-
-def solve(p: Problem, k_fac, fac, nl: supports.NonlinearSprings, start, args: dict,
-          progress: Callable[[int, int], None] | None, chunk: int, timing: dict) -> coupled.Solution:
-    """:func:`vtirun.solver.coupled.solve` with multi-rate steps (p.multirate): args are
-    the fine step's loop structures from the start, fac its factor, k_fac the static one."""
-    assert p.multirate is not None
-    t1 = time.perf_counter()
-    run_plan = plan(p)
-    sizes = {m: _per_step_size(p, fac, nl, args, m) for m in {s[2] for s in run_plan}}
-    events = args["out"].events
-    keep: dict[str, list] = {k: [] for k in ("time", "force", "wheel_z", "rail_z", "irregularity", "iterations",
-                                             "contact", "time_hist", "end_z", "end_f", "pad_f")}
-    for i, seg in enumerate(run_plan):
-        first = 0 if i == 0 else 1
-        closed = events[:, rows.EV_FIRST_CLOSURE] >= 0
-        out, t, eta, dec = _run_segment(p, args, sizes, seg, first, chunk, progress)
-        # a first closure in this segment is at its step; the run's index of it
-        new = ~closed & (events[:, rows.EV_FIRST_CLOSURE] >= 0)
-        events[new, rows.EV_FIRST_CLOSURE] += sum(a.shape[0] for a in keep["time"]) - first
-        h0 = 0 if first == 0 else 1
-        for k, a in (("time", t), ("force", out.force), ("wheel_z", out.wheel_z), ("rail_z", out.rail_z),
-                     ("irregularity", eta), ("iterations", out.iterations), ("contact", out.contact)):
-            keep[k].append(a[first:])
-        for k, a in (("end_z", out.end_z), ("end_f", out.end_f), ("pad_f", out.pad_f)):
-            keep[k].append(a[h0:])
-        keep["time_hist"].append(t[::dec][h0:out.end_z.shape[0]])
-    t_loop = time.perf_counter() - t1
-    cat = {k: np.concatenate(v) for k, v in keep.items()}
-    coupled._check_converged(p, cat["iterations"])
-    time_ = cat["time"]
-    out = args["out"]
-    n_coarse = sum((g1 - g0) // m for g0, g1, m in run_plan if m > 1)
-    return coupled.Solution(
-        time=time_, wheel_x=coupled.wheel_positions(p, time_), contact_force=cat["force"], wheel_z=cat["wheel_z"],
-        rail_z=cat["rail_z"], irregularity=cat["irregularity"], time_hist=cat["time_hist"], end_z=cat["end_z"],
-        ballast_force=cat["end_f"], pad_force=cat["pad_f"], envelope=dict(zip(coupled.ENVELOPES, out.env_end)),
-        pad_force_max=out.env_pad[rows.PAD_MAX_F], static_force=start.state.force, iterations=cat["iterations"],
-        support_envelope=dict(zip(coupled.SUPPORT_ENVELOPES, out.env_sup)), support_events=events,
-        nonlinear_springs=nl, bearer_envelope=out.env_obs,
-        contact=cat["contact"] if p.contact3d is not None else None, static_factor=k_fac,
-        timing={**timing, "loop_s": t_loop, "bandwidth": float(fac.bandwidth), "ndof": float(p.track.ndof),
-                "coarse_steps": float(n_coarse), "steps": float(time_.size - 1)},
-    )
