@@ -26,8 +26,9 @@ from vtirun.solver.structures import Control, Nonlinear, Outputs, Profile, Suppo
 class Solution:
     """Raw time-domain output of a run.
 
-    time (n_t,) [s] and wheel arrays (n_t, n_w) at every step; sleeper-end and
-    pad arrays (n_h, 2 n_s) every ``decimation`` steps (time_hist (n_h,));
+    time (n_t,) [s] and wheel arrays (n_t, n_w) at every step the run took (not
+    uniform in a multi-rate run); sleeper-end and pad arrays (n_h, 2 n_s) every
+    ``decimation`` steps (of a coarse step: round(decimation / m)), at time_hist (n_h,);
     envelope: per sleeper end (2 n_s,), by the names of rows.ENVELOPES: max
     displacement [m], max |velocity| [m/s], max |acceleration| [m/s^2], max ballast
     force [N], max ballast energy F_b*z_b [J], dissipated trackbed damper energy [J],
