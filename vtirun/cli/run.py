@@ -37,7 +37,15 @@ def validate(scenario: ScenarioPath):
     p = prep.problem
     types = f", a traffic mix of {len(mix.vehicles)} vehicle types" if mix is not None else ""
     typer.echo(f"{scenario}: valid — {p.track.ndof} track DOFs, {p.vehicle.n_dof} vehicle DOFs, "
-               f"{p.vehicle.n_wheels} wheels, {p.n_steps} steps of {p.newmark.dt:g} s{types}")
+               f"{p.vehicle.n_wheels} wheels, {_steps(p)}{types}")
+
+
+def _steps(p) -> str:
+    """The run's time steps in words."""
+    if p.multirate is None:
+        return f"{p.n_steps} steps of {p.newmark.dt:g} s"
+    return (f"{p.n_steps * p.newmark.dt:g} s in steps of {p.newmark.dt:g} s near the excitations and "
+            f"{p.multirate.factor * p.newmark.dt:g} s away from them (multi-rate)")
 
 
 @app.command()
