@@ -35,7 +35,6 @@ def _peaks(force: np.ndarray, dt: float, static: float) -> tuple[float, float]:
 
 
 def _signature(r, near_only: bool = False):
-    dt = r.time[1] - r.time[0]
     for w in np.flatnonzero(r.wheel_rail == 1):  # the crossing is on the right rail
         x, force, static = r.wheel_x[:, w], r.contact_force[:, w], r.static_wheel_load[w]
         row = int(np.flatnonzero(r.impact_wheel == w)[0])
@@ -46,7 +45,9 @@ def _signature(r, near_only: bool = False):
         assert abs(x[near][np.argmax(force[near])] - xe) < 0.15  # the largest force is at the transfer
         assert static < p2 < p1 and r.t_p2[row] > r.t_p1[row]
         window = (x > xe - 0.2) & (x < xe + 0.6)
-        high, low = _peaks(force[window], dt, static)
+        steps = np.diff(r.time[window])  # the transfer runs at the fine step (multi-rate or not)
+        assert np.ptp(steps) < 1e-9 * steps[0]
+        high, low = _peaks(force[window], float(steps[0]), static)
         yield high, low
 
 
