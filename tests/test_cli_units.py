@@ -23,6 +23,7 @@ PLAIN_NUMBERS = {
     ("compare", "--rtol"): "a relative tolerance",
     ("compare", "--atol"): "in the unit of whichever dataset is compared",
     ("calibrate trackbed", "--smooth"): "a penalty weight",
+    ("table settlement", "--percentiles"): "percentiles, 0-100",
 }
 
 

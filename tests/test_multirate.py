@@ -25,7 +25,8 @@ from vtirun.solver import multirate
 CONFIG_DIR = Path(__file__).resolve().parents[1] / "configs"
 SHARED = CONFIG_DIR.parents[1] / "shared"
 #: the scenario files of single runs (the sweeps vary these; bearer_* is a static study)
-CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml") if not p.stem.endswith("_sweep") and not p.stem.startswith("bearer_"))
+CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml")
+                 if not p.stem.endswith("_sweep") and not p.stem.startswith(("bearer_", "optimise_")))
 #: the profile-contact runs on the measured crossing slices build their tables in ~30 s
 #: a pair from a cold cache: slow (parametric_crossing, 19 s cold, keeps 3-D in the default run)
 SLOW = {"uk_crossing_facing", "uk_crossing_trailing", "table_5_3_crossing", "table_5_4_crossing"}

@@ -17,7 +17,6 @@ from pathlib import Path
 from vtirun.config.schema import Scenario, Vehicle
 from vtirun.errors import NumericalFailure
 from vtirun.result import RunSummary
-from vtirun.settlement import traffic
 
 
 @dataclass(frozen=True)
@@ -69,28 +68,32 @@ def run_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path, jobs: int
     parallel on ``jobs`` loky workers. NumericalFailure naming the type when one fails."""
     from joblib import Parallel, delayed
 
-    from vtirun.sweep.execute import run_case
-
     todo = [(name, type_data(sc, v)) for name, v in zip(types.names[1:], types.vehicles[1:]) if v is not None]
     if not todo:
         return []
     with Parallel(n_jobs=min(jobs, len(todo)), backend="loky", inner_max_num_threads=1) as par:
-        records = par(delayed(run_case)(name, data, str(base_dir), False) for name, data in todo)
-    for rec in records:
-        if rec.status != "ok":
-            raise NumericalFailure(f"the traffic's vehicle type {rec.id!r} failed: {rec.error}")
-    return [rec.summary for rec in records]
+        records = par(delayed(_type_run)(data, str(base_dir)) for _, data in todo)
+    for (name, _), (summary, error) in zip(todo, records):
+        if summary is None:
+            raise NumericalFailure(f"the traffic's vehicle type {name!r} failed: {error}")
+    return [summary for summary, _ in records]
 
 
-def mix_traffic(items, of_item, names, axle_loads: list[float]) -> traffic.Mix:
-    """Passes and tonnage of each vehicle type: the sum of its traffic items (``of_item``:
-    the type of each), trains carrying the type's mean static axle load ``axle_loads[type]``
-    [N]. ValueError for zero passes."""
-    parts = []
-    for t in range(len(names)):
-        each = [traffic.item_traffic(it, axle_loads[t]) for it, k in zip(items, of_item) if k == t]
-        parts.append(traffic.Traffic(sum(p.passes_per_day for p in each), sum(p.tonnes_per_day for p in each)))
-    return traffic.Mix.of(parts, names)
+def _type_run(data: dict, base_dir: str) -> tuple[RunSummary | None, str]:
+    """One vehicle type's run in a worker: (its summary, "") or (None, the error); one BLAS
+    thread, as the workers are the parallelism."""
+    from threadpoolctl import threadpool_limits
+
+    from vtirun.build import prepare
+    from vtirun.runner import run
+
+    try:
+        with threadpool_limits(1):
+            sc = Scenario.model_validate(data)
+            return run(sc, prepare(sc, None, Path(base_dir))).summary(), ""
+    except Exception as exc:  # noqa: BLE001 - reported with the type's name by the caller
+        msg = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        return None, f"{type(exc).__name__}: {msg}"
 
 
 def prepared_types(sc: Scenario, types: VehicleTypes, base_dir: str | Path, file: str | None = None) -> tuple:

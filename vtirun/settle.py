@@ -13,13 +13,13 @@ from vtirun.build import Prepared
 from vtirun.config.schema import Scenario
 from vtirun.errors import InputError, NumericalFailure
 from vtirun.linalg import banded
-from vtirun.mix import mix_traffic
 from vtirun.model import excitation, span
 from vtirun.model.track import Z
 from vtirun.post.settlement_table import axle_load as axle_of
 from vtirun.result import RunSummary, TrafficRuns
 from vtirun.settlement import loop, mix, rates, traffic
 from vtirun.settlement.laws import ValidityWarning
+from vtirun.settlement.traffic import mix_of
 
 
 @dataclass(frozen=True)
@@ -179,7 +179,7 @@ def settle(sc: Scenario, prep: Prepared, text: str,
     else:
         for _, p in types.runs:
             check_span(p.problem, key)
-        tr_ = mix_traffic(block.traffic, types.of_item, types.names,
+        tr_ = mix_of(block.traffic, types.of_item, types.names,
                           [axle] + [float(np.mean(p.problem.vehicle.axle_loads)) for _, p in types.runs])
     track = p0.track
     fac = banded.factorize(track.stiffness)

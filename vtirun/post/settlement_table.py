@@ -217,8 +217,7 @@ def laws_and_traffic(scenario_text: str, name: str, summary: RunSummary, laws: l
 def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) -> Traffic:
     """The stored block's traffic: summed, or a mix with the runs of its vehicle types."""
     from vtirun.errors import InputError
-    from vtirun.mix import mix_traffic
-    from vtirun.settlement.traffic import combine
+    from vtirun.settlement.traffic import combine, mix_of
 
     if all(it.vehicle is None for it in block.traffic):
         return combine(block.traffic, axle_load(summary))
@@ -226,7 +225,7 @@ def _traffic(block, summary: RunSummary, runs: TrafficRuns | None, name: str) ->
         raise InputError(f"{name}: settlement.traffic names vehicles of its own, and this file does not hold their "
                          "runs (`vtirun simulate`, `vtirun sweep` and `vtirun settle` store them; this file was "
                          "written before they did): the settlement of the mix is not available from it")
-    mix = mix_traffic(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
+    mix = mix_of(block.traffic, runs.of_item, runs.names, [axle_load(r) for r in (summary, *runs.summaries)])
     return MixRuns(mix.passes_per_day, mix.tonnes_per_day, mix.parts, mix.names, runs.summaries)
 
 

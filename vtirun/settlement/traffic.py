@@ -72,3 +72,14 @@ class Mix(Traffic):
         ``mgt`` MGT: they sum to :meth:`passes`."""
         span = days + (mgt * KG_PER_MGT / self.tonnes_per_day if mgt else 0.0)
         return [p.passes_per_day * span for p in self.parts]
+
+
+def mix_of(items, of_item, names, axle_loads: list[float]) -> Mix:
+    """Passes and tonnage of each vehicle type: the sum of its traffic items (``of_item``:
+    the type of each), trains carrying the type's mean static axle load ``axle_loads[type]``
+    [N]. ValueError for zero passes."""
+    parts = []
+    for t in range(len(names)):
+        each = [item_traffic(it, axle_loads[t]) for it, k in zip(items, of_item) if k == t]
+        parts.append(Traffic(sum(p.passes_per_day for p in each), sum(p.tonnes_per_day for p in each)))
+    return Mix.of(parts, names)
