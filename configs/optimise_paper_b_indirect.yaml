@@ -6,7 +6,7 @@
 # and baseplate pads 20-140 kN/mm. The plain sleepers either side share the rail pad (vtirun
 # has one rail-pad stiffness per track). Same cases and objectives as the direct study.
 #   vtirun optimise configs/optimise_paper_b_indirect.yaml -o paper_b_indirect.h5 -j 2
-# About 20 minutes with -j 2 on the 2-core machine (24 trials x 4 cases).
+# About 20 minutes with -j 2 on the 2-core machine (32 trials x 4 cases).
 name: Paper B, indirect fixing - rail pad and baseplate pad
 base: parametric_crossing_indirect.yaml
 variables:
@@ -25,10 +25,10 @@ cases:
     set: {vehicle.speed: 120 km/h, vehicle.start: 10 m, solver.distance: 10 m, contact.crossing.direction: trailing}
 objectives:
   - {metric: P1, over_cases: max}
-  - {metric: P2, over_cases: max}
+  - {metric: max_ballast_energy, over_cases: max}
 constraints:
   - {metric: static_deflection, max: 2 mm}
-sampler: {kind: nsga2, population: 8}
-trials: 24
+sampler: {kind: tpe, startup_trials: 8}
+trials: 32
 batch: 4
 seed: 1

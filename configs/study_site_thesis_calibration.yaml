@@ -7,7 +7,7 @@
 # update it.
 # The thesis's study site (§6.1-6.5, Tables 6.1, 6.8, 6.9) as its model must have been
 # built to give its Table 6.8 agreement with the geophones (Table 6.7). Vertical model;
-# `python scripts/study_site_thesis.py --3d` runs the same track over the measured slices.
+# the same track over the measured crossing slices is configs/uk_crossing_thesis.yaml.
 # Down line, Zone 2, right-hand crossing, 56E1 rail, 001E concrete bearers at 0.71 m
 # (0.295 x 0.165 m, 2500 kg/m^3: 335 kg at 2.75 m, 394 kg for the long bearers),
 # rail pads 70 kN/mm (loss factor 0.3), trackbed loss factor 1.0, Mark IV coach at

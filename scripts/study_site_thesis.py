@@ -3,9 +3,8 @@ assumptions changes.
 
     python scripts/study_site_thesis.py [--3d]
 
-Runs configs/study_site_thesis.yaml (vertical; with --3d also its track and vehicle on
-the measured slices: configs/uk_crossing_facing.yaml with the thesis file's USP and
-adjacent roll and Table 6.9's 60 kN/mm lateral pad stiffness; needs ../shared/data),
+Runs configs/study_site_thesis.yaml (vertical; with --3d also configs/uk_crossing_thesis.yaml,
+the same track and vehicle on the measured slices, which needs ../shared/data),
 then one variant per assumption stated at the top of the file, each a modified copy of
 the scenario dict (nothing in configs/ is changed). Per run: the cess peak displacement
 at bearers 2-7 against Table 6.7 (the geophones), the 6ft peak at bearers 4-7 against
@@ -59,13 +58,9 @@ def load(name: str) -> dict:
 
 
 def three_d() -> dict:
-    """uk_crossing_facing.yaml with the track of study_site_thesis.yaml (A1, A3) and
-    Table 6.9's rail-pad lateral stiffness."""
-    d, t = load("uk_crossing_facing.yaml"), load("study_site_thesis.yaml")
-    d["track"]["sleepers"]["adjacent_track"] = t["track"]["sleepers"]["adjacent_track"]
-    d["track"]["trackbed"]["usp"] = t["track"]["trackbed"]["usp"]
-    d["track"]["pads"]["lateral_stiffness"] = "60 kN/mm"
-    return d
+    """configs/uk_crossing_thesis.yaml: the track of study_site_thesis.yaml (A1, A3) over
+    the measured slices, with Table 6.9's rail-pad lateral stiffness."""
+    return load("uk_crossing_thesis.yaml")
 
 
 def no_usp(d):

@@ -29,7 +29,7 @@ CONFIGS = sorted(p for p in CONFIG_DIR.glob("*.yaml")
                  if not p.stem.endswith("_sweep") and not p.stem.startswith(("bearer_", "optimise_")))
 #: the profile-contact runs on the measured crossing slices build their tables in ~30 s
 #: a pair from a cold cache: slow (parametric_crossing, 19 s cold, keeps 3-D in the default run)
-SLOW = {"uk_crossing_facing", "uk_crossing_trailing", "table_5_3_crossing", "table_5_4_crossing"}
+SLOW = {"uk_crossing_facing", "uk_crossing_trailing", "uk_crossing_thesis", "table_5_3_crossing", "table_5_4_crossing"}
 ENVELOPES = ("max_displacement", "max_ballast_force")
 
 

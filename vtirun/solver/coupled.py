@@ -13,7 +13,8 @@ import scipy.sparse.linalg as spla
 
 from vtirun.errors import NumericalFailure
 from vtirun.linalg import banded
-from vtirun.model.track import PHI, TrackModel, Z
+from vtirun.model import beam
+from vtirun.model.track import PHI, THETA, TrackModel, Y, Z
 from vtirun.solver import contact3d, kernel, multirate, rows, static, structures, supports
 from vtirun.solver.contact_outputs import F_ANGLE, F_GAP, F_K_H
 from vtirun.solver.newmark import Newmark
@@ -142,10 +143,12 @@ def static_state(p: Problem, solve_k, x_ref: float, t: float = 0.0, u_const=None
         # the lateral plane is decoupled in the vehicle's matrices; its start is given
         vert = np.flatnonzero([not n.endswith((".y", ".yaw")) for n in vm.dof_names])
     roll = np.zeros(vm.wheelset_dofs.shape[0]) if vm.wheelset_dofs is not None else np.zeros(0)
+    # each wheel reads its rail where that rail stands sideways (as the step does)
+    y_rail = _rail_lateral(tr, vm.wheel_rail, x, shift) if p.contact3d is not None else None
     for _ in range(30):
         # the contact depends on the wheelset roll the equilibrium gives: iterate to a fixed point
         if p.contact3d is not None:
-            gap, k_hertz = profile_contact(p, x, roll)
+            gap, k_hertz = profile_contact(p, x, roll, y_rail)
             eta_w = eta + gap
         else:
             eta_w, k_hertz = eta, p.k_hertz
@@ -164,24 +167,38 @@ def static_state(p: Problem, solve_k, x_ref: float, t: float = 0.0, u_const=None
     return static.StaticState(s.track + shift, u_v, s.force)
 
 
-def profile_contact(p: Problem, x: np.ndarray, roll: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def profile_contact(p: Problem, x: np.ndarray, roll: np.ndarray,
+                    y_rail: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Table gap (n_w,) [m] and vertical Hertz constant (n_w,) of every wheel at
     positions x (n_w,) [m], for the wheelsets' initial lateral displacement and their
-    roll (n_ws,) [rad]: the formulas of :func:`vtirun.solver.contact3d.step_contact`."""
+    roll (n_ws,) [rad], each read relative to its rail's lateral displacement y_rail
+    (n_w,) [m] (default 0): the formulas of :func:`vtirun.solver.contact3d.step_contact`."""
     c3, vm = p.contact3d, p.vehicle
     assert c3 is not None
     gi, ai, ki = (int(c3.fields[f]) for f in (F_GAP, F_ANGLE, F_K_H))
     y0 = np.zeros(vm.wheelset_dofs.shape[0]) if p.initial_lateral is None else p.initial_lateral
+    yr = np.zeros(vm.n_wheels) if y_rail is None else y_rail
     h = abs(vm.contact_rows[0, vm.wheelset_dofs[0, 2]])
     gap, kh = np.zeros(vm.n_wheels), np.zeros(vm.n_wheels)
     for w in range(vm.n_wheels):
         k = vm.wheel_set[w]
-        look = c3.lookup(float(x[w]), float(y0[k]), float(roll[k]))
+        look = c3.lookup(float(x[w]), float(y0[k] - yr[w]), float(roll[k]))
         side = vm.wheel_rail[w]
         s = -1.0 if side == 0 else 1.0
         gap[w] = look[gi, side] + s * h * roll[k]
         kh[w] = look[ki, side] / np.cos(look[ai, side] - s * roll[k]) ** (5.0 / 3.0)
     return gap, kh
+
+
+def _rail_lateral(tr: TrackModel, rails: np.ndarray, x: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """Lateral displacement (n,) [m] of rails ``rails`` (n,) at x (n,) [m] in the track
+    state u (ndof,): the lateral Hermite weights of the step's contact."""
+    e = np.clip(np.searchsorted(tr.nodes_x, x, side="right") - 1, 0, tr.nodes_x.size - 2)
+    le = tr.nodes_x[e + 1] - tr.nodes_x[e]
+    w = beam.hermite((x - tr.nodes_x[e]) / le, le, tr.lateral_shear_parameter[rails, e])
+    idx = np.stack([tr.rail_dof[rails, e, Y], tr.rail_dof[rails, e, THETA],
+                    tr.rail_dof[rails, e + 1, Y], tr.rail_dof[rails, e + 1, THETA]], axis=-1)
+    return np.sum(np.where(idx >= 0, w * u[np.maximum(idx, 0)], 0.0), axis=-1)
 
 
 def lateral_start_load(p: Problem, s0: static.StaticState) -> np.ndarray:
@@ -200,14 +217,17 @@ def lateral_start_load(p: Problem, s0: static.StaticState) -> np.ndarray:
 
 
 def static_state_with_springs(p: Problem, solve_k, x_ref: float, t: float, nl: supports.NonlinearSprings,
-                              eta: np.ndarray | None = None) -> tuple[static.StaticState, np.ndarray]:
+                              eta: np.ndarray | None = None, shift: np.ndarray | None = None
+                              ) -> tuple[static.StaticState, np.ndarray]:
     """:func:`static_state` with the nonlinear trackbed springs ``nl`` in consistent
-    states, and their corrections r (n_j,) [N] (see :mod:`vtirun.solver.supports`)."""
+    states, and their corrections r (n_j,) [N] (see :mod:`vtirun.solver.supports`);
+    ``shift`` (ndof,) [m] the displacement of further constant loads (the 3-D contact's
+    lateral start load), in the state and under the wheels."""
     if nl.size == 0:
-        return static_state(p, solve_k, x_ref, t, eta=eta), np.zeros(0)
+        return static_state(p, solve_k, x_ref, t, u_const=shift, eta=eta), np.zeros(0)
 
     def loaded(solve, u_const):
-        s = static_state(p, solve, x_ref, t, u_const, eta)
+        s = static_state(p, solve, x_ref, t, u_const if shift is None else u_const + shift, eta)
         return s.track, s
 
     _, s, r = supports.static_active_set(p.track.stiffness, nl, loaded)
@@ -347,16 +367,17 @@ def _start_state(p: Problem, k_fac, nl: supports.NonlinearSprings) -> _Start:
     factor of the static stiffness."""
     tr, vm, dt = p.track, p.vehicle, p.newmark.dt
     s0, r0 = static_state_with_springs(p, k_fac.solve, p.start_x, 0.0, nl)
+    shift = None
     if p.contact3d is not None:
-        s0 = static.StaticState(s0.track + k_fac.solve(lateral_start_load(p, s0)), s0.vehicle, s0.force)
+        s0, r0, shift = _with_lateral_start(p, k_fac, nl, s0)
     _check_start(p, s0)
     # the static deflection bowl already travels at the vehicle speed at t = 0; the
     # wheels keep their start irregularity there, so the start velocity is the smooth
     # bowl's: the slope of a rough rail would give each wheel a velocity that no
     # equilibrium holds and start a free wheel-on-track oscillation
     eta0 = _start_irregularity(p)
-    sp_, _ = static_state_with_springs(p, k_fac.solve, p.start_x + p.speed * dt, dt, nl, eta0)
-    sm_, _ = static_state_with_springs(p, k_fac.solve, p.start_x - p.speed * dt, -dt, nl, eta0)
+    sp_, _ = static_state_with_springs(p, k_fac.solve, p.start_x + p.speed * dt, dt, nl, eta0, shift)
+    sm_, _ = static_state_with_springs(p, k_fac.solve, p.start_x - p.speed * dt, -dt, nl, eta0, shift)
     v_t = (sp_.track - sm_.track) / (2 * dt)
     v_v = (sp_.vehicle - sm_.vehicle) / (2 * dt)
     if p.applied is not None:
@@ -369,6 +390,24 @@ def _start_state(p: Problem, k_fac, nl: supports.NonlinearSprings) -> _Start:
         a_t = spla.splu(sp.csc_matrix(tr.mass)).solve(-(tr.damping @ v_t))
     a_v = np.linalg.solve(vm.mass, -(vm.damping @ v_v))
     return _Start(s0, r0, v_t, v_v, a_t, a_v)
+
+
+def _with_lateral_start(p: Problem, k_fac, nl: supports.NonlinearSprings, s0: static.StaticState,
+                        iterations: int = 20):
+    """The static start with the rails deflected sideways by the contact's lateral
+    loads, and the vertical equilibrium read where the rails then stand (the step reads
+    each wheel at its rail's lateral displacement: without this the wheels on a
+    crossing's slices started up to 7 % off their static load): a fixed point on the
+    lateral load's displacement. (state, spring corrections, that displacement (ndof,) [m])."""
+    shift = k_fac.solve(lateral_start_load(p, s0))
+    for _ in range(iterations):
+        s0, r0 = static_state_with_springs(p, k_fac.solve, p.start_x, 0.0, nl, shift=shift)
+        new = k_fac.solve(lateral_start_load(p, s0))
+        done = np.max(np.abs(new - shift)) <= 1e-9 * max(float(np.max(np.abs(shift))), 1e-12)
+        shift = new
+        if done:
+            break
+    return s0, r0, shift
 
 
 def wheel_positions(p: Problem, time_: np.ndarray) -> np.ndarray:
