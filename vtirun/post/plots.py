@@ -8,6 +8,7 @@ with units, and stores the axis labels in the PNG's metadata (keys "xlabel",
 from __future__ import annotations
 
 import os
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -24,10 +25,13 @@ def _save(fig, ax, path, title: str):
     goes above the figure's top panel (above all panels when there are several; ``ax``
     labels the metadata)."""
     axes = fig.get_axes()
+    # a long title (a study's name and what is plotted) wraps instead of running off the figure
+    width = int(fig.get_figwidth() * 10)
+    shown = "\n".join(textwrap.wrap(title, width)) if len(title) > width else title
     if len(axes) > 1:
-        fig.suptitle(title)
+        fig.suptitle(shown)
     else:
-        ax.set_title(title)
+        ax.set_title(shown)
     for a in axes:
         a.grid(True, alpha=0.3)
         if a.get_legend_handles_labels()[0]:
