@@ -47,7 +47,9 @@ def _kill_a_busy_worker(client, out, killed: dict, stop: threading.Event):
 
 
 def test_a_worker_killed_mid_sweep(tmp_path):
-    base = plain_line(**{"solver.distance": 2.5, "track.sleepers.count": 24, "vehicle.start": 5.0})
+    # the fine step throughout: a case must last long enough for a worker to be caught running it
+    base = plain_line(**{"solver.distance": 2.5, "track.sleepers.count": 24, "vehicle.start": 5.0,
+                         "solver.coarse_time_step": "none"})
     axes = [{"path": "track.pads.vertical_stiffness", "values": [f"{60 + 20 * k} kN/mm" for k in range(N_CASES)]}]
     path = tmp_path / "sweep.yaml"
     path.write_text(yaml.safe_dump({"name": "worker loss", "scenario": base, "axes": axes}, sort_keys=False))
