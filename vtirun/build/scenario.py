@@ -142,7 +142,7 @@ def _profile_contact(sc: schema.Scenario, base_dir: Path, start: float, distance
     x0 = start + float(np.min(vm.wheel_x))
     visits = None
     cr = sc.contact.crossing
-    if cr is not None and cr.search == "online" and sc.vehicle.speed > 0:
+    if cr is not None and cr.search == "online":  # a vehicle's speed is > 0 (schema)
         steps = int(round(distance / (sc.vehicle.speed * sc.solver.time_step)))
         # the positions the step loop puts the wheels at: start + x_w + v t_n (coupled._wheel_positions)
         t = sc.solver.time_step * np.arange(steps + 1)
