@@ -204,6 +204,7 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
 
         def rails_at(x_track):
             return crossing.rails_at(x_track - pos, layout)
+
     def tabulate(x, refine):
         return tt.track_contact_table(rails_at, x, wheel, layout, -c.lateral_range, c.lateral_range,
                                       c.lateral_step, r0, c.two_point, c.young, c.poisson, invalid="nan",
