@@ -55,7 +55,10 @@ frf: a receptance curve of 2,000 frequencies (1-2000 Hz) on the same track; last
 parametric crossing of configs/parametric_crossing.yaml) with the Mark IV bogie of Table
 6.9, two wheelsets, 40 m at 33 m/s, dt = 2e-5 s; last line
 
-    bench3d: dofs=N steps=N wall_s=X steps_per_s=X contact_us_per_step=X peak_mb=X
+    bench3d: dofs=N steps=N wall_s=X steps_per_s=X contact_us_per_step=X step_us=X vertical_step_us=X ratio=X peak_mb=X
+
+step_us is the 3-D step; vertical_step_us the core case's vertical step (run after it, in
+the same process); ratio = step_us / vertical_step_us (issue 13: at most 3).
 
 tables: the contact-table builds and lookups the test suite used to time (timings belong
 here, not in tests): S1002 on 60E1 over +-15 mm in 0.25 mm steps, the parametric 1:9.25
@@ -408,8 +411,14 @@ def bench_3d() -> str:
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     print(f"{path.name}: step {loop * 1e6:.1f} us, of which contact and creep {per_contact * 1e6:.2f} us "
           f"({per_contact / loop:.1%})", flush=True)
+    # the core benchmark's vertical step in this run, for issue 13's bound (3-D step <= 3x it)
+    core = scenario()
+    prep_v = prepare(core)
+    sol_v = solve(prep_v.problem)
+    vertical = sol_v.timing["loop_s"] / (prep_v.problem.n_steps + 1)
     return (f"bench3d: dofs={prep.problem.track.ndof} steps={steps} wall_s={wall:.2f} "
             f"steps_per_s={steps / sol.timing['loop_s']:.0f} contact_us_per_step={per_contact * 1e6:.2f} "
+            f"step_us={loop * 1e6:.1f} vertical_step_us={vertical * 1e6:.1f} ratio={loop / vertical:.2f} "
             f"peak_mb={peak:.0f}")
 
 
