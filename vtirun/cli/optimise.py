@@ -109,7 +109,7 @@ def optimise(
     estimates = {f"t{n}c{k}": s for n in range(st.trials) for k, s in enumerate(per_case)}
     with Bar() as bar, progress_files.folder() as steps:
         try:
-            with SweepProgress(bar, estimates, steps) as shown:
+            with SweepProgress(bar, estimates, steps, name="optimisation") as shown:
                 report = run_optimise(ls, output, jobs=jobs, backend=backend.value, scheduler=scheduler,
                                       progress=shown.cases_done, steps_dir=steps)
         except KeyboardInterrupt:

@@ -217,7 +217,8 @@ class SweepProgress:
     every ``poll`` seconds by a thread of this process), out of the steps of all cases
     (each case's own count once it reports, estimated from its scenario before)."""
 
-    def __init__(self, bar: Bar, estimates: dict[str, float | None], folder: str, poll: float = 0.5):
+    def __init__(self, bar: Bar, estimates: dict[str, float | None], folder: str, poll: float = 0.5,
+                 name: str = "sweep"):
         known = [v for v in estimates.values() if v]
         mean = sum(known) / len(known) if known else 1.0
         self.bar, self.folder, self.poll = bar, folder, poll
@@ -226,7 +227,8 @@ class SweepProgress:
         self.resumed, self.finished, self.started, self._first = 0, 0, False, True
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._watch, daemon=True)
-        bar.phase("sweep: starting the workers", self._total(), "steps")
+        self.name = name  # the phase's name: a sweep, an optimisation
+        bar.phase(f"{name}: starting the workers", self._total(), "steps")
 
     def __enter__(self) -> SweepProgress:
         self._thread.start()
@@ -257,7 +259,7 @@ class SweepProgress:
         done = self.resumed * self.mean + sum(min(d, t) for d, t in reported.values())
         running = sum(1 for d, t in reported.values() if d < t)
         if reported and not self.started:  # the rate is measured from the first steps on
-            self.bar.phase("sweep", total, "steps")
+            self.bar.phase(self.name, total, "steps")
             self.started = True
         self.bar.retotal(total)
         self.bar.note(f"{self.resumed + self.finished} of {self.n_cases} cases done, {running} running")
