@@ -346,7 +346,7 @@ def contact_time(problem, steps: int = 20000) -> float:
         for i in range(n):
             for w in range(x.size):
                 x[w] = x0[w] + dx * i
-            step_contact(c3, x, force, uv, vv, u, nodes_x, phi_v, 33.0)
+            step_contact(c3, x, force, uv, vv, u, nodes_x, phi_v, 33.0, 2e-5)
 
     arrays = (c3, force, uv, vv, u, phi_v)
     loop(10, 6.6e-4, x0, problem.track.nodes_x, *arrays)

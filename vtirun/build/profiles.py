@@ -245,7 +245,7 @@ def build(sc: schema.Scenario, base_dir: Path, path_x: tuple[float, float], r0: 
 
     c3 = Contact3D(packed=table.packed, x_tab=table.x, y_start=table.y_start, y_step=table.y_step,
                    nominal_radius=r0, fields=fields, friction=c.friction, shear_modulus=shear, lookup=lookup,
-                   two_point=c.two_point)
+                   two_point=c.two_point, wheelset_spin=c.wheelset_spin)
     components = []
     if crossing is not None:
         side = 1 if crossing.side == "right" else 0

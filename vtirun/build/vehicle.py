@@ -19,7 +19,7 @@ def _lateral_suspension(s: schema.Suspension) -> vehicle.Lateral:
 
 
 def build_vehicle(v: schema.Vehicle, check: Checker, lateral: bool = False) -> vehicle.VehicleModel:
-    ws = [vehicle.Wheelset(w.x, w.mass, w.roll_inertia, v.contact_half_span, w.yaw_inertia) for w in v.wheelsets]
+    ws = [vehicle.Wheelset(w.x, w.mass, w.roll_inertia, v.contact_half_span, w.yaw_inertia, w.pitch_inertia) for w in v.wheelsets]
     bogies = [vehicle.Bogie(b.x, b.mass, b.roll_inertia, b.pitch_inertia, tuple(b.wheelsets),
                             b.primary.stiffness, b.primary.damping, b.primary.half_span, b.yaw_inertia,
                             _lateral_suspension(b.primary)) for b in v.bogies]

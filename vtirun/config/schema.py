@@ -469,6 +469,8 @@ class Wheelset(Strict):
     mass: Q("kg", gt=0, description="unsprung mass")
     roll_inertia: Q("kg*m^2", gt=0) = 700.0
     yaw_inertia: Q("kg*m^2", gt=0) = 700.0
+    pitch_inertia: Q("kg*m^2", gt=0, description="about the axle; profile contact with contact.wheelset_spin "
+                     "(thesis §5.4.1: 112 kg*m^2)") = 112.0
     lateral_start: Q("m", description="profile contact: lateral displacement at t = 0 (right positive); "
                       "within the contact table's +- contact.lateral_range", limit=1.0) = 0.0
 
@@ -778,7 +780,11 @@ class Contact(Strict):
     friction: Q("1", gt=0, le=2) = 0.4
     lateral_range: Q("m", gt=0, le=0.1, description="the contact table covers +- this lateral displacement") = 0.015
     lateral_step: Q("m", gt=0, le=0.01) = 2.5e-4
-    two_point: bool = False
+    two_point: bool = Field(False, description="a wheel may touch at a second point (wing rail and nose "
+                            "together), each with its own normal and creep forces; the thesis assumes one (§5.3.1e)")
+    wheelset_spin: bool = Field(True, description="each wheelset's rotation about its axle is a DOF (the "
+                                "thesis's pitch, §5.2.1) driven by the longitudinal creep forces; false: it "
+                                "turns at V / r0 throughout")
     curvature_window: Q("m", ge=0, le=0.05, description="Hertz curvatures averaged over +- this around the "
                         "contact point (0: at the point)") = 3e-3
     rim_edge: Q("m", gt=0, le=0.02, description="radius of the wheel rim's rounded outer corner that continues "

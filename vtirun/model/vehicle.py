@@ -30,13 +30,15 @@ G = 9.80665  # standard gravity [m/s^2]
 class Wheelset:
     """x [m] axle position relative to the vehicle reference (forward positive);
     mass [kg] unsprung mass; roll_inertia [kg*m^2]; contact_half_span [m] lateral
-    distance of each wheel's contact point from the wheelset centre."""
+    distance of each wheel's contact point from the wheelset centre; yaw_inertia and
+    pitch_inertia (about the axle, for the 3-D contact's spin) [kg*m^2]."""
 
     x: float
     mass: float
     roll_inertia: float
     contact_half_span: float = 0.75
     yaw_inertia: float = 700.0
+    pitch_inertia: float = 112.0
 
 
 @dataclass(frozen=True)
@@ -102,6 +104,8 @@ class VehicleModel:
     axle_loads: np.ndarray = field(default=None)  # type: ignore[arg-type]  # (n_ws,) static axle load [N]; set by assemble
     #: (n_ws, 4) the DOF indices of each wheelset's z, y, roll, yaw (-1: not modelled)
     wheelset_dofs: np.ndarray = field(default=None)  # type: ignore[arg-type]  # None: the one-DOF placeholder
+    #: (n_ws,) [kg*m^2] each wheelset's inertia about its axle (the 3-D contact's spin)
+    pitch_inertia: np.ndarray = field(default=None)  # type: ignore[arg-type]
 
     @property
     def n_dof(self) -> int:
@@ -229,7 +233,8 @@ def assemble(wheelsets: list[Wheelset], bogies: Sequence[Bogie] = (), car_body: 
             wsi.append(i)
     ws_idx = np.array([[d.get(c, -1) for c in ("z", "y", "roll", "yaw")] for d in ws_dofs], np.int64)
     vm = VehicleModel(tuple(b.names), m, c, k, f, np.array(rows), np.array(wx, float),
-                      np.array(wr, np.int64), np.array(wsi, np.int64), wheelset_dofs=ws_idx)
+                      np.array(wr, np.int64), np.array(wsi, np.int64), wheelset_dofs=ws_idx,
+                      pitch_inertia=np.array([w.pitch_inertia for w in wheelsets], float))
     return VehicleModel(**{**vm.__dict__, "axle_loads": static_axle_loads(vm, len(wheelsets))})
 
 

@@ -40,6 +40,7 @@ from vtirun.contact.track_table import lookup_track
 from vtirun.model.track import PHI, THETA, Y, Z
 from vtirun.solver import structures
 from vtirun.solver.contact_outputs import (  # noqa: F401  (FIELDS, N_OUT, OUTPUT_UNITS, OUTPUTS re-exported)
+    CREEP_FIELDS,
     F_ANGLE,
     F_ANGLE2,
     F_C11,
@@ -53,7 +54,9 @@ from vtirun.solver.contact_outputs import (  # noqa: F401  (FIELDS, N_OUT, OUTPU
     F_K_H,
     F_K_H2,
     F_RADIUS,
+    F_RADIUS2,
     F_Y_RAIL,
+    F_Y_RAIL2,
     F_Y_WHEEL,
     FIELDS,
     N_OUT,
@@ -66,6 +69,7 @@ from vtirun.solver.contact_outputs import (  # noqa: F401  (FIELDS, N_OUT, OUTPU
     OUT_LONGITUDINAL_FORCE,
     OUT_NORMAL_FORCE,
     OUT_PEAK_PRESSURE,
+    OUT_PITCH_RATE,
     OUT_ROLLING_RADIUS,
     OUT_SEMI_AXIS_A,
     OUT_SEMI_AXIS_B,
@@ -102,13 +106,13 @@ def split_two_point(force, k1, k2, offset):
 
 @numba.njit(cache=True)
 def explicit_loads(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
-    """:func:`step_contact` for a caller in Python: c3 the
+    """:func:`step_contact` at the start of a run (dt = 0) for a caller in Python: c3 the
     :class:`~vtirun.solver.structures.Profile` (a namedtuple), the same arguments else."""
-    step_contact(by_reference(c3), wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed)
+    step_contact(by_reference(c3), wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed, 0.0)
 
 
 @compiled
-def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
+def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed, dt):
     """Contact geometry and explicit contact loads of every wheelset for one step.
 
     c3: the :class:`~vtirun.solver.structures.Profile` arrays (table, parameters, and
@@ -117,16 +121,23 @@ def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
     vertical contact forces [N]; uv, vv (n_v,) the vehicle's displacement and
     velocity; u (ndof,) the track displacement, in the numbering of c3.rail_dof;
     nodes_x (n_nodes,) [m]; phi_vert (2, n_el) the rail elements' shear parameters in
-    vertical bending; speed [m/s]. Writes c3.theta, c3.kh, c3.irr (the table gap, an
+    vertical bending; speed [m/s]; dt [s] the step these loads act over (0: the start
+    of the run). Writes c3.theta, c3.kh, c3.irr (the table gap, an
     irregularity), c3.irr2, c3.kh2, the explicit loads c3.fv on the vehicle and
-    c3.exi, c3.exv on the rails, and c3.out (n_w, N_OUT); c3.status[0] is 0, or
+    c3.exi, c3.exv on the rails, c3.pitch_rate, and c3.out (n_w, N_OUT); c3.status[0] is 0, or
     1 + the wheelset that found no rail under it (the others are then not done).
 
     With c3.two_point, a wheel's second contact (wing rail and nose together) adds a
     Hertz spring in parallel: irr2 how much further the wheel must move down to touch
     there, kh2 its vertical Hertz constant (0: no second point). The last vertical
-    force is split over the two points by that parallel law, and both normal forces
-    push sideways; the creep forces act at the first point only.
+    force is split over the two points by that parallel law; each point has its own
+    normal, creep forces and lever arms.
+
+    With c3.spin, each wheelset's rotation about its axle beyond V / r0 (the thesis's
+    pitch DOF, Eq. 5.24-5.27) is carried in c3.pitch_rate: J d(rate)/dt = the moment of
+    the creep forces about the axle, stepped by backward Euler in the linear creep
+    law's slope (stable at any step; the saturated slope is smaller, so the fixed point,
+    zero moment, is the same). At the start (dt = 0) it is set to free rolling.
     """
     fv, exi, exv = c3.fv, c3.exi, c3.exv
     for i in range(fv.size):
@@ -135,16 +146,25 @@ def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed):
         exi[i] = -1
         exv[i] = 0.0
     for k in range(c3.ws_dofs.shape[0]):
-        if not _wheelset(c3, k, wheel_x[2 * k], force, uv, vv, u, nodes_x, phi_vert, speed):
+        if not _wheelset(c3, k, wheel_x[2 * k], force, uv, vv, u, nodes_x, phi_vert, speed, dt):
             c3.status[0] = 1 + k
             return
+        if dt <= 0.0 and c3.spin:
+            # free rolling at the start: the linear slope's Newton steps under-relax where
+            # the creep saturates, so they converge from one side; a wheelset's loads are
+            # written, not added, so each pass replaces the last
+            for _ in range(50):
+                last = c3.pitch_rate[k]
+                _wheelset(c3, k, wheel_x[2 * k], force, uv, vv, u, nodes_x, phi_vert, speed, dt)
+                if abs(c3.pitch_rate[k] - last) <= 1e-12 * speed / c3.r0:
+                    break
     c3.status[0] = 0
 
 
 @inlined
-def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed):
-    """Both wheels of wheelset k at x [m]; their explicit loads on it into c3.fv.
-    False when a wheel finds no rail under it."""
+def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed, dt):
+    """Both wheels of wheelset k at x [m]; their explicit loads on it into c3.fv, its
+    pitch rate's update. False when a wheel finds no rail under it."""
     ws_dofs = c3.ws_dofs
     dz, dy, dr, dpsi = ws_dofs[k, 0], ws_dofs[k, 1], ws_dofs[k, 2], ws_dofs[k, 3]
     yw = uv[dy]
@@ -152,33 +172,46 @@ def _wheelset(c3, k, x, force, uv, vv, u, nodes_x, phi_vert, speed):
     psi = uv[dpsi]
     yd = vv[dy]
     psid = vv[dpsi]
+    rate = c3.pitch_rate[k] if c3.spin else 0.0
     mz = 0.0
     mx = 0.0
+    my = 0.0
+    slope = 0.0
     fy_sum = 0.0
     fz_sum = 0.0
     for side in range(2):
-        ok, fy, fz, dmz, dmx = _wheel(c3, 2 * k + side, side, x, yw, phi, psi, yd, psid, force, u, nodes_x,
-                                      phi_vert, speed)
+        ok, fy, fz, dmz, dmx, dmy, dslope = _wheel(c3, 2 * k + side, side, x, yw, phi, psi, yd, psid, rate, force,
+                                                   u, nodes_x, phi_vert, speed)
         if not ok:
             return False
         fy_sum += fy
         fz_sum += fz
         mz += dmz
         mx += dmx
+        my += dmy
+        slope += dslope
+        c3.out[2 * k + side, OUT_PITCH_RATE] = rate
     fv = c3.fv
-    fv[dy] += fy_sum
-    fv[dz] += fz_sum
-    fv[dr] += mx
-    fv[dpsi] += mz
+    fv[dy] = fy_sum
+    fv[dz] = fz_sum
+    fv[dr] = mx
+    fv[dpsi] = mz
+    if c3.spin and slope > 0.0:
+        if dt > 0.0:
+            c3.pitch_rate[k] = rate + dt * my / (c3.pitch_inertia[k] + dt * slope)
+        else:
+            c3.pitch_rate[k] = rate + my / slope
     return True
 
 
 @inlined
-def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, speed):
+def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, rate, force, u, nodes_x, phi_vert, speed):
     """Wheel w on rail ``side`` of a wheelset with lateral displacement yw [m], roll phi
-    [rad], yaw psi [rad] and rates yd, psid: its lookup, normal contact and creep forces,
-    its reactions on the rail. Returns (found a rail, lateral force, vertical creep force
-    on the wheel [N], its yaw and roll moments about the wheelset centre [N*m])."""
+    [rad], yaw psi [rad], rates yd, psid and pitch rate ``rate`` [rad/s]: its lookup,
+    normal contact and creep forces at each of its contact points, its reactions on the
+    rail. Returns (found a rail, lateral force, vertical creep force on the wheel [N],
+    its yaw, roll and pitch moments about the wheelset centre [N*m], the pitch moment's
+    slope -dM/d(rate) [N*m*s] in the linear creep law)."""
     s = -1.0 if side == 0 else 1.0
     # the rail's own lateral displacement under the wheel moves its contact: each
     # side is read at the wheelset's position relative to its own rail
@@ -194,21 +227,31 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, 
         if dof_t >= 0:
             yr += h[2 * q + 1] * u[dof_t]
     if lookup_track(c3.packed, c3.x_tab, c3.y_start, c3.y_step, c3.r0, x, yw - yr, phi, look) != 0:
-        return False, 0.0, 0.0, 0.0, 0.0
+        return False, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0
     th, c, sn = _normal(c3, w, side, s, phi)
-    f1, n2, sn2 = _second_point(c3, w, side, s, phi, force[w])
+    f1 = _first_share(c3, w, force[w])
     r = look[fi[F_RADIUS], side]
-    n_force = f1 / c if f1 > 0.0 else 0.0
     y_c = look[fi[F_Y_RAIL], side] + yr - yw  # contact point from the wheelset centre [m]
-    g1, g2, w3, fxi, feta, mphi = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed)
-    # on the wheel, track frame; the creep forces act at the first point only
-    fy = -s * (n_force * sn + n2 * sn2) + feta * c
-    fz = -s * feta * sn                  # downward; the normal's vertical part is implicit
-    dmz = -y_c * fxi + mphi * c
-    dmx = y_c * fz - r * fy - (y_c - s * c3.half_span) * force[w]
+    g1, g2, w3, fxi, feta, mphi, fy, fz, dmz, dmx, dmy, slope = _point(
+        c3, side, s, c, sn, f1, r, y_c, yd, psi, psid, rate, speed, 0)
+    if f1 < force[w]:  # the second point carries the rest
+        th2 = look[fi[F_ANGLE2], side] - s * phi
+        r2 = look[fi[F_RADIUS2], side]
+        y_c2 = look[fi[F_Y_RAIL2], side] + yr - yw
+        _, _, _, fxi2, feta2, mphi2, fy2, fz2, dmz2, dmx2, dmy2, slope2 = _point(
+            c3, side, s, math.cos(th2), math.sin(th2), force[w] - f1, r2, y_c2, yd, psi, psid, rate, speed, 1)
+        fxi += fxi2
+        feta += feta2
+        mphi += mphi2
+        fy += fy2
+        fz += fz2
+        dmz += dmz2
+        dmx += dmx2
+        dmy += dmy2
+        slope += slope2
     _rail_loads(c3, w, side, e, h, fy, fz, x, nodes_x, phi_vert)
     out = c3.out
-    out[w, OUT_NORMAL_FORCE] = n_force
+    out[w, OUT_NORMAL_FORCE] = f1 / c if f1 > 0.0 else 0.0
     out[w, OUT_CONTACT_ANGLE] = th
     out[w, OUT_Y_RAIL] = look[fi[F_Y_RAIL], side]
     out[w, OUT_Y_WHEEL] = look[fi[F_Y_WHEEL], side]
@@ -225,7 +268,30 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, force, u, nodes_x, phi_vert, 
     out[w, OUT_SEMI_AXIS_A] = look[fi[F_CA], side]  # semi-axis constants: finish_outputs scales them
     out[w, OUT_SEMI_AXIS_B] = look[fi[F_CB], side]
     out[w, OUT_SPIN_MOMENT] = mphi
-    return True, fy, fz, dmz, dmx
+    return True, fy, fz, dmz, dmx, dmy, slope
+
+
+@inlined
+def _point(c3, side, s, c, sn, f_vert, r, y_c, yd, psi, psid, rate, speed, p):
+    """One contact point (p = 0 the first, 1 the second) of a wheel: its contact plane
+    leaning by cosine c and sine sn, carrying the vertical force f_vert [N], at rolling
+    radius r [m] and y_c [m] from the wheelset centre. Returns its creepages and creep
+    forces (:func:`_creep`), then on the wheel in the track frame: the lateral force and
+    the vertical creep force [N] (the normal's vertical part is implicit), the yaw, roll
+    and pitch moments about the wheelset centre [N*m] and the pitch moment's slope."""
+    n_force = f_vert / c if f_vert > 0.0 else 0.0
+    g1, g2, w3, fxi, feta, mphi, f11 = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed, p)
+    fy = -s * n_force * sn + feta * c
+    fz = -s * feta * sn
+    # moments of the point's force at (-y_c psi, y_c, r) from the centre: yawed by psi,
+    # the contact point stands -y_c psi ahead (Eq. 5.27's a_w psi (F_y + N_y) in yaw);
+    # the vertical force sits at s h in the vehicle's contact rows, hence the roll correction
+    dmz = -y_c * fxi - psi * y_c * fy + mphi * c
+    dmx = y_c * fz - r * fy - (y_c - s * c3.half_span) * f_vert
+    # about the yawed axle: r F_x + psi r F_y (the psi y_c F_z parts of the x and y
+    # moments cancel), and the spin moment's part along it
+    dmy = r * fxi + psi * r * fy + s * mphi * sn
+    return g1, g2, w3, fxi, feta, mphi, fy, fz, dmz, dmx, dmy, r * r * f11 / speed
 
 
 @compiled
@@ -242,7 +308,7 @@ def _normal(c3, w, side, s, phi):
     c3.kh[w] = look[fi[F_K_H], side] / c ** (5.0 / 3.0)
     # the table's gap includes the wheel moving down by y_c roll at its real contact;
     # the vehicle's contact rows move it by s h roll: the difference stays in the gap,
-    # and the roll moment of the vertical force is corrected (_wheel)
+    # and the roll moment of the vertical force is corrected (_point)
     c3.irr[w] = look[fi[F_GAP], side] + s * c3.half_span * phi
     c3.kh2[w] = 0.0
     if c3.two_point:
@@ -254,39 +320,39 @@ def _normal(c3, w, side, s, phi):
 
 
 @inlined
-def _second_point(c3, w, side, s, phi, force):
-    """The last vertical force ``force`` [N] of wheel w split over its contact points:
-    the first point's vertical share [N], and the second point's normal force [N] and
-    the sine of its lean (0, 0 without a second point)."""
-    f1 = force
-    n2 = 0.0
-    sn2 = 0.0
+def _first_share(c3, w, force):
+    """The first contact point's share [N] of wheel w's last vertical force ``force``
+    [N]: all of it but where a second point touches (c3.kh2 > 0)."""
     if c3.kh2[w] > 0.0 and force > 0.0:
-        f1 = split_two_point(force, c3.kh[w], c3.kh2[w], c3.irr2[w])
-        th2 = c3.look[c3.fi[F_ANGLE2], side] - s * phi
-        n2 = (force - f1) / math.cos(th2)
-        sn2 = math.sin(th2)
-    return f1, n2, sn2
+        return split_two_point(force, c3.kh[w], c3.kh2[w], c3.irr2[w])
+    return force
 
 
 @inlined
-def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, speed):
+def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed, p):
     """Creepages (Eq. 5.37-5.39 in SI; one frame for both wheels, see contact.creep) and
-    the creep forces of one contact: (longitudinal, lateral creepage [-], spin [1/m],
-    F_xi, F_eta [N], M_phi [N*m]) at rolling radius r [m], contact-plane lean cosine c
-    and sine sn, normal force n_force [N], contact point y_c [m] from the wheelset centre."""
-    look, fi = c3.look, c3.fi
+    the creep forces of contact point p (0, 1: its table fields CREEP_FIELDS[p]):
+    (longitudinal, lateral creepage [-], spin [1/m], F_xi, F_eta [N], M_phi [N*m], and
+    Kalker's longitudinal coefficient f11 [N]) at rolling radius r [m], contact-plane
+    lean cosine c and sine sn, normal force n_force [N], contact point y_c [m] from the
+    wheelset centre, pitch rate ``rate`` [rad/s]."""
+    look = c3.look
+    fi = c3.fi
+    if p == 0:
+        i_a, i_b, i11, i22, i23, i33 = CREEP_FIELDS[0]
+    else:
+        i_a, i_b, i11, i22, i23, i33 = CREEP_FIELDS[1]
     side_c = -s  # +1 left, -1 right as in contact.creep
-    g1 = 1.0 - r / c3.r0 + side_c * abs(y_c) * psid / speed
+    g1 = 1.0 - r / c3.r0 + r * rate / speed + side_c * abs(y_c) * psid / speed
     g2 = (yd / speed - r * psi / c3.r0) / c
     w3 = side_c * sn / c3.r0 + psid / speed
-    ab = look[fi[F_CA], side] * look[fi[F_CB], side] * n_force ** (2.0 / 3.0)
-    f11 = c3.shear_modulus * ab * look[fi[F_C11], side]
-    f22 = c3.shear_modulus * ab * look[fi[F_C22], side]
-    f23 = c3.shear_modulus * ab ** 1.5 * look[fi[F_C23], side]
-    f33 = c3.shear_modulus * ab * ab * look[fi[F_C33], side]
+    ab = look[fi[i_a], side] * look[fi[i_b], side] * n_force ** (2.0 / 3.0)
+    f11 = c3.shear_modulus * ab * look[fi[i11], side]
+    f22 = c3.shear_modulus * ab * look[fi[i22], side]
+    f23 = c3.shear_modulus * ab ** 1.5 * look[fi[i23], side]
+    f33 = c3.shear_modulus * ab * ab * look[fi[i33], side]
     fxi, feta, mphi = creep_forces_nb(g1, g2, w3, f11, f22, f23, f33, n_force, c3.mu)
-    return g1, g2, w3, fxi, feta, mphi
+    return g1, g2, w3, fxi, feta, mphi, f11
 
 
 @inlined
@@ -337,11 +403,14 @@ def profile(c3, track, vehicle, pidx) -> Profile:
         return structures.empty(Profile)
     nw, nv = vehicle.n_wheels, vehicle.n_dof
     return structures.make(
-        Profile, on=True, two_point=bool(c3.two_point), packed=np.ascontiguousarray(c3.packed, float),
+        Profile, on=True, two_point=bool(c3.two_point), spin=bool(c3.wheelset_spin),
+        packed=np.ascontiguousarray(c3.packed, float),
         x_tab=np.ascontiguousarray(c3.x_tab, float), y_start=c3.y_start, y_step=c3.y_step, r0=c3.nominal_radius,
         mu=c3.friction, shear_modulus=c3.shear_modulus,
         half_span=abs(vehicle.contact_rows[0, vehicle.wheelset_dofs[0, 2]]),
         fi=np.asarray(c3.fields, np.int64), ws_dofs=np.ascontiguousarray(vehicle.wheelset_dofs, np.int64),
+        pitch_inertia=np.ascontiguousarray(vehicle.pitch_inertia, float),
+        pitch_rate=np.zeros(vehicle.wheelset_dofs.shape[0]),
         rail_dof=np.ascontiguousarray(pidx(track.rail_dof)),
         phi_lat=np.ascontiguousarray(track.lateral_shear_parameter), x=np.zeros(nw),
         look=np.zeros((c3.packed.shape[0], 2)), theta=np.zeros(nw), kh=np.zeros(nw), irr=np.zeros(nw),

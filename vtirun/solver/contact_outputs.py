@@ -11,8 +11,9 @@ from __future__ import annotations
 #: order of the per-wheel quantities in the kernel's contact output (n_t, n_w, N_OUT)
 OUTPUTS = ("normal_force", "contact_angle", "y_rail", "y_wheel", "rolling_radius", "longitudinal_force",
            "lateral_force", "longitudinal_creepage", "lateral_creepage", "spin", "lateral_creep_force", "peak_pressure",
-           "wheelset_y", "wheelset_yaw", "gap", "semi_axis_a", "semi_axis_b", "spin_moment")
-OUTPUT_UNITS = ("N", "rad", "m", "m", "m", "N", "N", "", "", "1/m", "N", "Pa", "m", "rad", "m", "m", "m", "N*m")
+           "wheelset_y", "wheelset_yaw", "gap", "semi_axis_a", "semi_axis_b", "spin_moment", "wheelset_pitch_rate")
+OUTPUT_UNITS = ("N", "rad", "m", "m", "m", "N", "N", "", "", "1/m", "N", "Pa", "m", "rad", "m", "m", "m", "N*m",
+                "rad/s")
 N_OUT = len(OUTPUTS)
 
 OUT_NORMAL_FORCE = OUTPUTS.index("normal_force")
@@ -33,11 +34,12 @@ OUT_GAP = OUTPUTS.index("gap")
 OUT_SEMI_AXIS_A = OUTPUTS.index("semi_axis_a")
 OUT_SEMI_AXIS_B = OUTPUTS.index("semi_axis_b")
 OUT_SPIN_MOMENT = OUTPUTS.index("spin_moment")
+OUT_PITCH_RATE = OUTPUTS.index("wheelset_pitch_rate")
 
 #: order of the table field indices the kernel is given (fi, (N_FIELDS,)): fi[F_GAP] is the
 #: row of the contact table's packed array that holds the gap, and so on
 FIELDS = ("gap", "angle", "radius", "y_rail", "y_wheel", "k_h", "ca", "cb", "c11", "c22", "c23", "c33",
-          "gap2", "angle2", "k_h2", "y_rail2")
+          "gap2", "angle2", "k_h2", "y_rail2", "radius2", "ca2", "cb2", "c11_2", "c22_2", "c23_2", "c33_2")
 N_FIELDS = len(FIELDS)
 
 F_GAP = FIELDS.index("gap")
@@ -56,3 +58,9 @@ F_GAP2 = FIELDS.index("gap2")
 F_ANGLE2 = FIELDS.index("angle2")
 F_K_H2 = FIELDS.index("k_h2")
 F_Y_RAIL2 = FIELDS.index("y_rail2")
+F_RADIUS2 = FIELDS.index("radius2")
+#: the fields of each contact point's creep law (contact area constants, Kalker's C11..C33)
+CREEP_FIELDS = ((FIELDS.index("ca"), FIELDS.index("cb"), FIELDS.index("c11"), FIELDS.index("c22"),
+                 FIELDS.index("c23"), FIELDS.index("c33")),
+                (FIELDS.index("ca2"), FIELDS.index("cb2"), FIELDS.index("c11_2"), FIELDS.index("c22_2"),
+                 FIELDS.index("c23_2"), FIELDS.index("c33_2")))

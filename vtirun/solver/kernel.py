@@ -188,7 +188,8 @@ def predict(step, track, vehicle, wheels, ctl, c3, out, ws):
         x, x0, speed = c3.x, wheels.x0, wheels.speed
         for w in range(x0.size):
             x[w] = x0[w] + speed * t
-        step_contact(c3, x, wheels.force, vehicle.uv, vehicle.vv, track.u, track.nodes_x, track.shear_phi, speed)
+        step_contact(c3, x, wheels.force, vehicle.uv, vehicle.vv, track.u, track.nodes_x, track.shear_phi, speed,
+                     ctl.dt if step > 0 else 0.0)
         if c3.status[0] != 0:
             _fail(out.status, CONTACT_LOST, c3.status[0] - 1, step)
             return False

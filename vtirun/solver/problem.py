@@ -75,9 +75,11 @@ class Contact3D:
 
     packed (n_f, 2, n_x, n_y) track contact table at positions x_tab (n_x,) [m] on
     the lateral grid y_start + j y_step [m]; nominal_radius r0 [m]; fields
-    (len(contact_outputs.FIELDS) = 16,) the row of packed of each of those fields;
+    (len(contact_outputs.FIELDS),) the row of packed of each of those fields;
     friction mu [-]; shear_modulus [Pa]; lookup(x, y_w, roll) -> (n_f, 2) for the
-    static start.
+    static start; two_point: a wheel may touch at a second point; wheelset_spin: each
+    wheelset's rotation about its axle is free (thesis §5.2.1's pitch DOF), else it
+    spins at V / r0 throughout.
     """
 
     packed: np.ndarray
@@ -90,6 +92,7 @@ class Contact3D:
     shear_modulus: float
     lookup: Callable[[float, float, float], np.ndarray]
     two_point: bool = False
+    wheelset_spin: bool = True
 
 
 @dataclass(frozen=True)

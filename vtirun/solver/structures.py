@@ -153,6 +153,7 @@ Profile = _struct("Profile", "The 3-D wheel-rail contact (vtirun.solver.contact3
                   "table, its parameters, and the arrays one step's contact writes.", """
 on             b1 0  a 3-D run (False: every array is empty and unused)
 two_point      b1 0  a wheel can touch at a second point (nose and wing rail)
+spin           b1 0  each wheelset's rotation about its axle is free (else it turns at V / r0)
 packed         f8 4  (n_f, 2, n_x, n_y) track contact table (vtirun.contact.track_table)
 x_tab          f8 1  (n_x,) its positions [m]
 y_start        f8 0  its lateral grid y_start + j y_step [m]
@@ -163,6 +164,8 @@ shear_modulus  f8 0  Kalker's combined shear modulus G [Pa]
 half_span      f8 0  [m] the lever of the wheelset roll in the vehicle's contact rows
 fi             i8 1  (N_FIELDS,) the row of packed of each of contact_outputs.FIELDS
 ws_dofs        i8 2  (n_ws, 4) the vehicle DOFs z, y, roll, yaw of each wheelset
+pitch_inertia  f8 1  (n_ws,) each wheelset's inertia about its axle [kg*m^2]
+pitch_rate     f8 1  (n_ws,) its rotation rate about the axle beyond V / r0 [rad/s], carried from step to step
 rail_dof       i8 3  (2, n_nodes, 4) rail DOFs z, y, phi, theta of each node
 phi_lat        f8 2  (2, n_el) Timoshenko shear parameter of each rail element in lateral bending
 x              f8 1  (n_w,) wheel positions of the step [m]
