@@ -9,9 +9,12 @@ explores: crossing angle 1:7-1:20, topping 3-8 mm over 0.1-0.6 m, wing rise 0-3 
 nose tip 0.05-0.2 m, flangeway 38-45 mm, with the plain rails inclined 1:20 or upright.
 Then two one-at-a-time sweeps from the default design: topping 3-8 mm, and the
 crossing angle 1:7-1:20. Prints the failures (none is the contract), the P1/P2 range,
-and whether P1 rises with the topping and with the crossing angle (falls with n). The
-last line is machine-readable:
-``design_space: samples= failed= p1_min_kN= p1_max_kN= topping_monotone= angle_monotone=``.
+and whether P1 rises with the topping and with the crossing angle (falls with n): one at
+a time from the default, and over the whole hypercube as standardised rank regression
+coefficients (SRRC, the least-squares fit of P1's ranks on the factors' ranks, all
+factors at once; |t| > 2 is a trend the sample resolves). The last line is
+machine-readable: ``design_space: samples= failed= p1_min_kN= p1_max_kN=
+topping_monotone= angle_monotone= srrc_topping= t_topping= srrc_angle= t_angle=``.
 About 10 s per case on the 2-core machine with -j 2.
 """
 
@@ -25,7 +28,9 @@ import sys
 import tempfile
 from pathlib import Path
 
+import numpy as np
 import yaml
+from scipy.stats import rankdata
 
 ROOT = Path(__file__).resolve().parents[1]
 VTIRUN = [sys.executable, "-m", "vtirun.cli"]
@@ -79,6 +84,32 @@ def p1(rows: list[dict], by: str) -> list[tuple[float, float]]:
     return sorted(out)
 
 
+def rank_regression(rows: list[dict]) -> dict[str, tuple[float, float]]:
+    """Standardised rank regression coefficient and its t statistic of each LHS factor
+    for P1 over the cases that ran: the crossing angle as 1/n, the inclination as 1 (1:20)
+    or 0 (upright)."""
+    ok = [r for r in rows if "error" not in r and r.get("P1 [kN]")]
+    names = [a["name"] for a in LHS_AXES]
+
+    def value(r: dict, name: str) -> float:
+        if name == "inclination":
+            return 1.0 if r[name] not in ("", "None", "null") else 0.0
+        v = float(r[name].split()[0])
+        return 1.0 / v if name == "n" else v
+
+    x = np.array([[value(r, n) for n in names] for r in ok])
+    y = np.array([float(r["P1 [kN]"]) for r in ok])
+    z = np.column_stack([rankdata(c) for c in x.T])
+    z = (z - z.mean(axis=0)) / z.std(axis=0)
+    zy = rankdata(y)
+    zy = (zy - zy.mean()) / zy.std()
+    coef, *_ = np.linalg.lstsq(z, zy, rcond=None)
+    dof = max(len(y) - len(names) - 1, 1)
+    s2 = float(np.sum((zy - z @ coef) ** 2)) / dof
+    se = np.sqrt(np.diag(s2 * np.linalg.inv(z.T @ z)))
+    return {("angle" if n == "n" else n): (float(c), float(c / e)) for n, c, e in zip(names, coef, se)}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--samples", type=int, default=200)
@@ -104,8 +135,12 @@ def main() -> None:
     print("P1 by n [-, kN]:", by_n)
     rising = all(b[1] > a[1] for a, b in zip(by_topping, by_topping[1:])) and len(by_topping) == 4
     falling = all(b[1] < a[1] for a, b in zip(by_n, by_n[1:])) and len(by_n) == 4
+    srrc = rank_regression(lhs)
+    print("P1 over the hypercube, SRRC (t):", ", ".join(f"{k} {c:+.2f} ({t:+.1f})" for k, (c, t) in srrc.items()))
     print(f"design_space: samples={args.samples} failed={len(failures)} p1_min_kN={min(forces, default=0):.1f} "
-          f"p1_max_kN={max(forces, default=0):.1f} topping_monotone={rising} angle_monotone={falling}")
+          f"p1_max_kN={max(forces, default=0):.1f} topping_monotone={rising} angle_monotone={falling} "
+          f"srrc_topping={srrc['topping'][0]:.3f} t_topping={srrc['topping'][1]:.1f} "
+          f"srrc_angle={srrc['angle'][0]:.3f} t_angle={srrc['angle'][1]:.1f}")
 
 
 if __name__ == "__main__":
