@@ -28,6 +28,8 @@ T67_CESS = np.array([1.232, 1.287, 1.756, 2.128, 1.210, 1.819])   # Table 6.7, m
 T68_CESS = np.array([23.1, 21.1, 18.2, 20.4, 44.8, 9.8])          # Table 6.8 [kN/mm]
 T81_P1, T81_P2 = 147.6e3, 101.8e3                                 # Table 8.1, variable stiffness [N]
 T81_6FT_CHANGE = np.array([17.4, 47.5, -10.6, 26.2])              # Table 8.1: variable vs constant, b4-7 [%]
+T81_6FT = np.array([1.62, 1.46, 0.76, 0.77])                      # Table 8.1: 6ft, variable stiffness, b4-7 [mm]
+LONG = np.arange(19, 28)                                          # the long bearers (thesis bearers 0-8)
 
 
 def _scenario(name: str, edit=None):
@@ -143,3 +145,29 @@ def test_calibration_keeps_the_usp_voids_and_lateral_trackbed():
     text = calibrated_yaml(src.data, model, model.k0 * 1.1, "test")
     tb_out = yaml.safe_load(text)["track"]["trackbed"]
     assert tb_out["usp"] == "53.5 kN/mm" and tb_out["voids"][0]["sleeper"] == 22 and tb_out["tensionless"] is True
+
+
+def test_table_8_1s_6ft_needs_the_6ft_end_carried_vertically(thesis_run):
+    """Table 8.1's 6ft peaks at bearers 5-7 (1.46 0.76 0.77 mm) lie below the measured cess
+    (2.13 1.21 1.82 mm) although Table 6.8 makes the 6ft the softer end at bearer 5 (6.4
+    against 20.4 kN/mm): the thesis's Chapter 8 model carries the long bearers' 6ft end
+    vertically. The shipped rigid bearers with the adjacent roll only (A3, which meets the
+    cess) put the 6ft rail seat 39-80% above Table 8.1 there; §6.5's semi-flexible bearers
+    ("variable 1") with the adjacent track's vertical and roll stiffness, read at the 6ft
+    rail seat (node 4, Fig. 6.23), within 20%. Bearer 4 stays 16-24% low in every such
+    reading, the open part of the item (notes/issue-13-sixft.md)."""
+    r, prep = thesis_run
+    rigid = _peak_at(r, prep, 0.75)[2:] * 1e3
+
+    k = prep.problem.track.bed_k  # (n, 2) the ends' totals, USP in series
+    def semi(d):
+        sl = d["track"]["sleepers"]
+        sl["model"], sl["pattern"] = "semi-flexible", "variable 1"
+        v = np.where(np.isin(np.arange(k.shape[0]), LONG), k.sum(axis=1), 0.0)
+        sl["adjacent_track"]["vertical_stiffness"] = [float(x) for x in v]
+    rs, _ = _run("study_site_thesis.yaml", semi)
+    bb = rs.bearers
+    seat = np.array([bb["max_deflection"][(bb["node_sleeper"] == s_) & np.isclose(bb["node_y"], 0.75)][0]
+                     for s_ in SLEEPERS[2:]]) * 1e3
+    assert np.all(rigid[1:] / T81_6FT[1:] > 1.3)
+    np.testing.assert_array_less(np.abs(seat[1:] / T81_6FT[1:] - 1), 0.20)
