@@ -3,7 +3,7 @@ thesis's text, that meets both the cess (Table 6.7, measured, within 10% at bear
 and the 6ft (Table 8.1, the thesis's model, variable stiffness, within 20% at bearers
 4-7) in the vertical model with A1 (the USP in series with Table 6.8)?
 
-    python scripts/study_site_sixft.py [--only ID ...] [--no-fit]
+    python scripts/study_site_sixft.py [--only ID ...] [--no-fit] [--3d]
 
 Every variant is a modified copy of configs/study_site_thesis.yaml (nothing in configs/
 is changed); each run is read at several points across the bearer (right = 6ft):
@@ -304,6 +304,24 @@ def fit_variable_1():
     return c, rows, v1
 
 
+def static_6_2_1(pattern) -> np.ndarray:
+    """§6.2.1's static bearer (configs/bearer_table_6_2.yaml: 2.75 m, seats 0.625 and
+    2.125 m, 50 kN/mm/m): mean change [%] of the cess end and cess seat deflection against
+    the constant bed over Table 6.2's four load cases."""
+    from vtirun.model import bearer as br
+
+    b, seats = br.Bearer(THROUGH), (0.625, 2.125)
+    m = br.mesh(b, 110)
+
+    def w(pat, loads):
+        k = br.support_springs(m.y, br.pattern_modulus(50e6, pat, seats), b.length)
+        st = br.static(b, k, [(seats[0], loads[0]), (seats[1], loads[1])], 110)
+        return np.interp([0.0, seats[0]], st.y, st.deflection)
+
+    cases = ((29e3, 29e3), (55e3, 55e3), (88e3, 88e3), (32e3, 64e3))
+    return np.mean([100 * (w(pattern, c) / w("constant", c) - 1) for c in cases], axis=0)
+
+
 def constant_trackbed(d):
     """Table 8.1's baseline: a constant 22.9 kN/mm (under the USP, A1) at both ends, the
     adjacent track's springs recomputed for it."""
@@ -316,6 +334,8 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--only", nargs="*", help="variant ids of the Table 6.8 runs (default: all)")
     ap.add_argument("--no-fit", action="store_true", help="skip the Table 6.4 fit; take variable 1 as 0.65 1 1.2 1 0.65")
+    ap.add_argument("--3d", dest="three_d", action="store_true",
+                    help="also the re-tuned Rfit readings on configs/uk_crossing_thesis.yaml (needs ../shared/data)")
     args = ap.parse_args()
     print(f"Table 6.7 cess b2-7 {fmt(T67_CESS)} mm; Table 8.1 6ft b4-7 {fmt(T81_6FT[2:])} mm, "
           f"P1/P2 {T81_P1}/{T81_P2} kN. OK: every bearer within 10% (cess) / 20% (6ft)")
@@ -340,6 +360,10 @@ def main() -> int:
             print(f"  [{e}, 1, {cc}, 1, {e}]: {fmtp(dv)} %  rms {rms:.1f}")
         fitted = [rows[0][1], 1.0, rows[0][2], 1.0, rows[0][1]]
         out["fit"] = {"vtirun_v1_pct": v1.tolist(), "best": fitted, "rows": [[r[1], r[2], r[0]] for r in rows]}
+    print("§6.2.1 (static, 2.75 m bearer on 50 kN/mm/m, Table 6.2's four loads; thesis: 'up to an average of 45%' "
+          "at the cess end, 16% under the cess seat), mean change against constant:")
+    for pat in (V1, fitted, [0.6, 1.0, 1.3, 1.0, 0.6], [0.8, 1.0, 1.4, 1.0, 0.8]):
+        print(f"  {pat}: cess end / cess seat {fmtp(static_6_2_1(pat))} %")
 
     print("\n== 3. semi-flexible (§6.5), adjacent V + R, USP, cess re-tuned by §6.3.1 against Table 6.7"
           " (R45: the pattern that gives §6.2.1's +45% at the cess end statically; F*: the 5.99 m flexible"
@@ -364,6 +388,13 @@ def main() -> int:
         out[key] = show(key, f"{what}, cess re-tuned ({how})", x)
         out[key]["cess_k"] = np.round(k, 2).tolist()
 
+    if args.three_d:
+        print("\n== 3b. the same in 3-D (configs/uk_crossing_thesis.yaml), the vertical model's re-tuned cess")
+        for key in ("Rfit geo", "Rfit end"):
+            log(f"3D {key}")
+            d = f_adj(semi(fitted)(set_cess(np.array(out[key]["cess_k"]))(load("uk_crossing_thesis.yaml"))))
+            out[f"3D {key}"] = show(f"3D {key}", f"3-D, cess k of {key}", one(d))
+
     print("\n== 4. Table 8.1's constant-stiffness case (22.9 kN/mm under the USP; no re-tune involved), "
           f"thesis 6ft b4-7 {fmt(T81_CONST_6FT[2:])} mm, P1/P2 151.3/97.2 kN")
     for rid, f in (("T", None), ("RVR", adjacent_vertical), ("S1", semi("constant")), ("SV1", semi(V1)),
@@ -386,6 +417,9 @@ def main() -> int:
                    ("wing 4.5", lambda d: wing(d, 4.5))):
         k, x = retune(chain(f, semi(fitted)), "cess end")
         out[f"Rfit end {rid}"] = show(f"Rfit end {rid}", f"{rid}", x)
+    for o in (0.8, 1.0):   # §6.5: "the length of the external elements at the 6ft side varies along the track"
+        k, x = retune(semi(fitted, overhang=o), "cess end")
+        out[f"Rfit end overhang {o}"] = show(f"Rfit end 6ft overhang {o}", f"long bearers' 6ft element {o} m", x)
     for a in (0.2, 0.5):   # Table 6.6: the thesis's adjacent vertical spring changes next to nothing on its own
         k, x = retune(semi(fitted), "cess end", post=lambda d, a=a: vertical_scale(d, a))
         out[f"Rfit end V x{a}"] = show(f"Rfit end V x{a}", f"adjacent vertical x {a} (not grounded)", x)
