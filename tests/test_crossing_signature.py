@@ -71,7 +71,7 @@ def test_measured_crossing_facing_has_the_thesis_signature_at_the_nose():
 @pytest.mark.xfail(strict=True, reason="S1002 on the measured slices: within 90 mm (x = -0.72 to -0.63 m of the "
                    "data) the wing rail's field side changes from the rail head's fall-away to a top flat across "
                    "the track, 5-6 mm higher at 30 mm from the crown, and the conical tread meets it first "
-                   "(187/190 kN at 15.59 m against P1 180/182 kN); the thesis's UK wheel is not available")
+                   "(188/188 kN at 15.59 m against P1 175/181 kN); the thesis's UK wheel is not available")
 def test_measured_crossing_facing_p1_is_the_largest_force_of_the_passage():
     if not SHARED.is_dir():
         pytest.skip(f"needs the measured crossing at {SHARED} (a fresh clone has no ../shared)")
