@@ -71,47 +71,53 @@ def _profile(**fields):
 FIRST = dict(radius=0.46, y_rail=0.75, k_h=5e-8, ca=1e-4, cb=1e-4, c11=4.0, c22=3.5, c23=1.5, c33=1.0)
 
 
-def _loads(p, prof, force: float, yaw: float = 0.0, yaw_rate: float = 0.0):
+def _loads(p, prof, force, yaw: float = 0.0, yaw_rate: float = 0.0):
     """The explicit loads on the vehicle (n_v,) of the wheelset standing centred with yaw
-    [rad] and yaw rate [rad/s], each wheel pressing ``force`` [N] down."""
+    [rad] and yaw rate [rad/s], the wheels pressing ``force`` [N] (one or per wheel) down."""
     vm = p.vehicle
     uv, vv = np.zeros(vm.n_dof), np.zeros(vm.n_dof)
     dz, dy, dr, dpsi = vm.wheelset_dofs[0]
     uv[dpsi], vv[dpsi] = yaw, yaw_rate
     x = np.ascontiguousarray(p.start_x + vm.wheel_x)
-    contact3d.explicit_loads(prof, x, np.full(2, force), uv, vv, np.zeros(p.track.ndof), p.track.nodes_x,
+    f = np.broadcast_to(np.asarray(force, float), (2,)).copy()
+    contact3d.explicit_loads(prof, x, f, uv, vv, np.zeros(p.track.ndof), p.track.nodes_x,
                              np.ascontiguousarray(p.track.shear_parameter), float(p.speed))
     assert prof.status[0] == 0
     return prof.fv[[dz, dy, dr, dpsi]]
 
 
 def test_two_point_vertical_force_acts_at_the_load_weighted_point():
-    """Two equal points 20 mm apart share a wheel's load equally: its roll moment is that
-    of the force at their mean, not at the first point."""
+    """Two equal points 740 and 780 mm from the centre share a wheel's load equally: its
+    roll moment is that of the force at 760 mm, not at the first point. The wheels
+    press 60 and 30 kN, so that the two sides' moments do not cancel."""
     second = {f"{k}2" if not k[-1].isdigit() else f"{k}_2": v for k, v in FIRST.items()}
-    p, prof = _profile(**FIRST, **{**second, "y_rail2": 0.77})
+    p, prof = _profile(**{**FIRST, "y_rail": 0.74}, **{**second, "y_rail2": 0.78})
     h = prof.half_span
-    _, _, roll, _ = _loads(p, prof, 60e3)
+    force = np.array([60e3, 30e3])
     # no creepage, no lean: the moment is the vertical forces' lever about the rows' s h
-    left, right = -(-0.76 - -h) * 60e3, -(0.76 - h) * 60e3
-    assert roll == pytest.approx(left + right, rel=1e-9)
-    _, one = _profile(**FIRST)
-    _, _, roll_one, _ = _loads(p, one, 60e3)
-    assert roll_one == pytest.approx(-(-0.75 + h) * 60e3 - (0.75 - h) * 60e3, rel=1e-9)
+    at = lambda y: -(-y + h) * force[0] - (y - h) * force[1]  # noqa: E731  (both wheels at |y_c| = y)
+    assert _loads(p, prof, force)[2] == pytest.approx(at(0.76), rel=1e-9)
+    _, one = _profile(**{**FIRST, "y_rail": 0.74})
+    assert _loads(p, one, force)[2] == pytest.approx(at(0.74), rel=1e-9)
+    assert abs(at(0.76) - at(0.74)) > 500.0
 
 
-def test_two_equal_points_creep_as_two_contact_patches():
-    """Two equal points, each under half the load: Kalker's coefficients scale with the
-    patch area ab ~ N^(2/3), so in the linear range the pair's creep force is 2^(1/3)
-    times one patch's under the whole load (yaw rate gives each wheel a small
-    longitudinal creepage of opposite sign, and a yaw moment)."""
-    second = {f"{k}2" if not k[-1].isdigit() else f"{k}_2": v for k, v in FIRST.items()}
-    p, two = _profile(**FIRST, **second)
-    _, one = _profile(**FIRST)
-    kw = dict(force=60e3, yaw_rate=2e-4)
-    m_two, m_one = _loads(p, two, **kw)[3], _loads(p, one, **kw)[3]
-    assert abs(m_one) > 10.0
-    assert m_two == pytest.approx(2 ** (1 / 3) * m_one, rel=1e-3)
+def test_two_points_creep_as_two_contact_patches():
+    """Two points, each under half the load: Kalker's coefficients scale with the patch
+    area ab ~ N^(2/3), so in the linear range a point's creep force is (1/2)^(2/3) of
+    what it would carry alone under the whole load. Equal points: 2^(1/3) one patch's;
+    the second with twice the C11: 3 (1/2)^(2/3) (yaw rate gives each wheel a small
+    longitudinal creepage, of opposite sign on the two wheels, and so a yaw moment)."""
+    first = {**FIRST, "c23": 0.0, "c33": 0.0}  # no spin coupling: the longitudinal law alone
+    second = {f"{k}2" if not k[-1].isdigit() else f"{k}_2": v for k, v in first.items()}
+    p, two = _profile(**first, **second)
+    _, stiffer = _profile(**first, **{**second, "c11_2": 2 * FIRST["c11"]})
+    _, one = _profile(**first)
+    kw = dict(force=60e3, yaw_rate=2e-5)  # Shen-Hedrick-Elkins takes about F/(3 mu N) = 1.3e-4 off
+    m_one = _loads(p, one, **kw)[3]
+    assert abs(m_one) > 1.0
+    assert _loads(p, two, **kw)[3] == pytest.approx(2 ** (1 / 3) * m_one, rel=5e-4)
+    assert _loads(p, stiffer, **kw)[3] == pytest.approx(3 * 0.5 ** (2 / 3) * m_one, rel=5e-4)
 
 
 def test_yawed_wheelset_lateral_forces_turn_it_further():

@@ -131,7 +131,9 @@ def step_contact(c3, wheel_x, force, uv, vv, u, nodes_x, phi_vert, speed, dt):
     Hertz spring in parallel: irr2 how much further the wheel must move down to touch
     there, kh2 its vertical Hertz constant (0: no second point). The last vertical
     force is split over the two points by that parallel law; each point has its own
-    normal, creep forces and lever arms.
+    normal, creep forces and lever arms. The outputs' geometry, creepages, creep forces
+    and ellipse are the first point's (so that the damage indicators computed from them
+    stay of one patch); lateral_force is the wheel's total.
 
     With c3.spin, each wheelset's rotation about its axle beyond V / r0 (the thesis's
     pitch DOF, Eq. 5.24-5.27) is carried in c3.pitch_rate: J d(rate)/dt = the moment of
@@ -238,11 +240,8 @@ def _wheel(c3, w, side, x, yw, phi, psi, yd, psid, rate, force, u, nodes_x, phi_
         th2 = look[fi[F_ANGLE2], side] - s * phi
         r2 = look[fi[F_RADIUS2], side]
         y_c2 = look[fi[F_Y_RAIL2], side] + yr - yw
-        _, _, _, fxi2, feta2, mphi2, fy2, fz2, dmz2, dmx2, dmy2, slope2 = _point(
-            c3, side, s, math.cos(th2), math.sin(th2), force[w] - f1, r2, y_c2, yd, psi, psid, rate, speed, 1)
-        fxi += fxi2
-        feta += feta2
-        mphi += mphi2
+        fy2, fz2, dmz2, dmx2, dmy2, slope2 = _point(
+            c3, side, s, math.cos(th2), math.sin(th2), force[w] - f1, r2, y_c2, yd, psi, psid, rate, speed, 1)[6:]
         fy += fy2
         fz += fz2
         dmz += dmz2
@@ -280,7 +279,8 @@ def _point(c3, side, s, c, sn, f_vert, r, y_c, yd, psi, psid, rate, speed, p):
     the vertical creep force [N] (the normal's vertical part is implicit), the yaw, roll
     and pitch moments about the wheelset centre [N*m] and the pitch moment's slope."""
     n_force = f_vert / c if f_vert > 0.0 else 0.0
-    g1, g2, w3, fxi, feta, mphi, f11 = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed, p)
+    g1, g2, w3, fxi, feta, mphi, f11, f33 = _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed,
+                                                   p)
     fy = -s * n_force * sn + feta * c
     fz = -s * feta * sn
     # moments of the point's force at (-y_c psi, y_c, r) from the centre: yawed by psi,
@@ -291,7 +291,8 @@ def _point(c3, side, s, c, sn, f_vert, r, y_c, yd, psi, psid, rate, speed, p):
     # about the yawed axle: r F_x + psi r F_y (the psi y_c F_z parts of the x and y
     # moments cancel), and the spin moment's part along it
     dmy = r * fxi + psi * r * fy + s * mphi * sn
-    return g1, g2, w3, fxi, feta, mphi, fy, fz, dmz, dmx, dmy, r * r * f11 / speed
+    # the linear law's -dM_y/d(rate): through the longitudinal creepage and the spin's
+    return g1, g2, w3, fxi, feta, mphi, fy, fz, dmz, dmx, dmy, (r * r * f11 + f33 * sn * sn) / speed
 
 
 @compiled
@@ -333,7 +334,7 @@ def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed, p):
     """Creepages (Eq. 5.37-5.39 in SI; one frame for both wheels, see contact.creep) and
     the creep forces of contact point p (0, 1: its table fields CREEP_FIELDS[p]):
     (longitudinal, lateral creepage [-], spin [1/m], F_xi, F_eta [N], M_phi [N*m], and
-    Kalker's longitudinal coefficient f11 [N]) at rolling radius r [m], contact-plane
+    Kalker's f11 [N] and f33 [N*m^2]) at rolling radius r [m], contact-plane
     lean cosine c and sine sn, normal force n_force [N], contact point y_c [m] from the
     wheelset centre, pitch rate ``rate`` [rad/s]."""
     look = c3.look
@@ -343,16 +344,17 @@ def _creep(c3, side, s, r, c, sn, n_force, y_c, yd, psi, psid, rate, speed, p):
     else:
         i_a, i_b, i11, i22, i23, i33 = CREEP_FIELDS[1]
     side_c = -s  # +1 left, -1 right as in contact.creep
-    g1 = 1.0 - r / c3.r0 + r * rate / speed + side_c * abs(y_c) * psid / speed
-    g2 = (yd / speed - r * psi / c3.r0) / c
-    w3 = side_c * sn / c3.r0 + psid / speed
+    turn = 1.0 / c3.r0 - rate / speed  # the wheelset's turning rate over V [1/m]
+    g1 = 1.0 - r * turn + side_c * abs(y_c) * psid / speed
+    g2 = (yd / speed - r * psi * turn) / c
+    w3 = side_c * sn * turn + psid / speed
     ab = look[fi[i_a], side] * look[fi[i_b], side] * n_force ** (2.0 / 3.0)
     f11 = c3.shear_modulus * ab * look[fi[i11], side]
     f22 = c3.shear_modulus * ab * look[fi[i22], side]
     f23 = c3.shear_modulus * ab ** 1.5 * look[fi[i23], side]
     f33 = c3.shear_modulus * ab * ab * look[fi[i33], side]
     fxi, feta, mphi = creep_forces_nb(g1, g2, w3, f11, f22, f23, f33, n_force, c3.mu)
-    return g1, g2, w3, fxi, feta, mphi, f11
+    return g1, g2, w3, fxi, feta, mphi, f11, f33
 
 
 @inlined
