@@ -52,6 +52,7 @@ from study_site_diagnosis import (  # noqa: E402
     pct,
     run,
 )
+from study_site_diagnosis import flexible_long as diagnosis_flexible_long  # noqa: E402
 from study_site_thesis import adjacent_vertical, load  # noqa: E402
 
 GAUGE, THROUGH, FULL = 1.5, 2.75, 5.99
@@ -102,29 +103,12 @@ def flexible_long(pattern=(1.0, 1.0, 1.0, 1.0), elements=48):
     stiff as this bearer's (footnote 5), and the 6ft-outer multiplier is chosen so the
     through part's 6ft half keeps k_6; the other four multipliers are ``pattern``. The
     stiffnesses are the totals with the USP in series (A1), so the USP is not added again."""
+    beam = diagnosis_flexible_long(pattern, elements, FULL, THROUGH, GAUGE)
+
     def f(d):
-        k = bed_k(d)
-        lm = np.isin(np.arange(k.shape[0]), LONG)
-        sl = d["track"]["sleepers"]
-        cess_out = (THROUGH - GAUGE) / 2
-        kc, k6 = k[:, 0], k[:, 1]
-        right = np.where(lm, 2 * k6 + kc, k6)
-        m0, m1, m2, m3 = pattern
-        edge = GAUGE / 2 + 0.15
-        inner = m2 * (GAUGE / 2 - 0.15) + m3 * 0.3
-        x = np.where(lm, (1 - k6 / right) * inner / (k6 / right * (FULL - GAUGE / 2 - cess_out - edge)
-                                                      - (THROUGH / 2 - edge)), m0)
-        sl["model"] = ["flexible" if l_ else "rigid" for l_ in lm]
-        sl["elements"] = elements
-        sl["six_foot_overhang"] = [f"{(FULL - GAUGE - cess_out) if l_ else cess_out:.4f} m" for l_ in lm]
-        sl["pattern"] = [[m0, m1, m2, m3, float(xx)] if l_ else "constant" for l_, xx in zip(lm, x)]
-        sl["mass"] = [f"{2500 * 0.295 * 0.165 * FULL:.1f} kg" if l_ else m for l_, m in zip(lm, sl["mass"])]
-        sl["length"] = [f"{FULL if l_ else THROUGH} m" for l_ in lm]
-        sl.pop("adjacent_track", None)
-        tb = d["track"]["trackbed"]
-        tb.pop("usp")
-        tb["cess"]["stiffness"] = [float(v) for v in kc]
-        tb["six_foot"]["stiffness"] = [float(v) for v in right]
+        d = beam(d)
+        d["track"]["sleepers"].pop("adjacent_track", None)
+        d["track"]["trackbed"].pop("usp")
         return d
     return f
 
