@@ -79,13 +79,17 @@ def wheel_contact(sc: schema.Scenario, tm, base, vm, check: Checker) -> tuple[np
         check.add(("vehicle", "wheel_transverse_radius"), f"no Hertz contact with this geometry: {exc}")
         check.raise_if_any()
     wheel_load = vm.axle_loads[vm.wheel_set] / 2.0
+    if not float(np.min(wheel_load)) > 0.0:  # an axle load within rounding of the modelled weight
+        check.add(("vehicle", "axle_load"), f"the static wheel load comes out {float(np.min(wheel_load)):.3g} N: "
+                  "the axle load must exceed the weight of the modelled masses by a real margin")
+        check.raise_if_any()
     # the fastest mode the contact excites: the Hertz spring between the wheel and
     # the smallest rail mass the mesh resolves (one element)
     m_rail = float(np.min(tm.sections.mass * tm.element_length[None, :]))
     m_wheel = float(np.min([w.mass for w in v.wheelsets])) / 2.0
     k_lin = contact.linear_stiffness(float(np.max(wheel_load)))
     f_contact = math.sqrt(k_lin * (1 / m_wheel + 1 / m_rail)) / (2 * math.pi)
-    dt_max = 1.0 / (10.0 * f_contact)
+    dt_max = 1.0 / (10.0 * f_contact) if f_contact > 0.0 else math.inf
     if sv.time_step > dt_max:
         check.add(("solver", "time_step"),
                   f"{sv.time_step:.3g} s is too coarse for the wheel-rail contact: its frequency is about "

@@ -112,6 +112,26 @@ def describe(exc: pydantic.ValidationError, data: Any, model: type[pydantic.Base
         path, message, _ = _draft(path, error, data, model)
         if (path, message) not in out:
             out.append((path, message))
+    return _collapse(out)
+
+
+def _collapse(problems: list[tuple[Path, str]], keep: int = 3) -> list[tuple[Path, str]]:
+    """The same message at more than ``keep`` items of one list, said once: a sweep's case
+    has no file lines to tell the items apart, and a per-sleeper list has hundreds."""
+    def family(path: Path) -> tuple:
+        last = max((i for i, k in enumerate(path) if isinstance(k, int)), default=None)
+        return path if last is None else (*path[:last], None, *path[last + 1:])
+
+    groups: dict[tuple, list[Path]] = {}
+    for path, message in problems:
+        groups.setdefault((family(path), message), []).append(path)
+    out = []
+    for path, message in problems:
+        members = groups[(family(path), message)]
+        if len(members) <= keep:
+            out.append((path, message))
+        elif path == members[0]:
+            out.append((path, f"{message} (and the same at {len(members) - 1} more items of this list)"))
     return out
 
 

@@ -485,6 +485,6 @@ def _validate_case(data, combo, sweep: Sweep, problems: _Problems, derived: int 
             if culprit is not None:
                 what = f"axis {sweep.axes[culprit].label!r}"
                 # a bound's message already quotes the value
-                what += ": " if excerpt(shown) in message else f", value {shown!r}: "
+                what += ": " if excerpt(shown) in message else f", value {excerpt(shown, 80)}: "
             problems.add(tuple(w for w in where if w is not None), f"{what}{format_path(loc)}: {message}")
         return None
