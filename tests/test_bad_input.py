@@ -1,9 +1,12 @@
 """Bad scenarios: one clear message naming file, key path and line; exit code 2; no output."""
 
+import copy
 import re
 from pathlib import Path
 
 import pytest
+import yaml
+from conftest import plain_line
 from typer.testing import CliRunner
 
 from vtirun.cli import app
@@ -102,3 +105,29 @@ def test_summary_of_a_file_that_is_not_a_run(tmp_path):
     bogus.write_text("not hdf5")
     res = runner.invoke(app, ["summary", str(bogus)])
     assert res.exit_code == 2 and "x.h5" in res.output
+
+
+def test_axle_load_within_rounding_of_the_modelled_weight(tmp_path):
+    """Found by the slow fuzz run: a wheel load of zero was a ZeroDivisionError."""
+    scenario, out = tmp_path / "s.yaml", tmp_path / "r.h5"
+    scenario.write_text(yaml.safe_dump(plain_line(**{"vehicle.axle_load": 1e-30}), sort_keys=False))
+    res = runner.invoke(app, ["simulate", str(scenario), "-o", str(out), "-q"])
+    assert res.exit_code == 2 and (res.exception is None or isinstance(res.exception, SystemExit))
+    assert "vehicle.axle_load" in res.output and "static wheel load" in res.output
+    assert not out.exists()
+
+
+def test_a_sweep_case_says_a_repeated_list_item_problem_once(tmp_path):
+    """Found by the slow fuzz run: a per-sleeper list of 45 tables in a sweep value gave 45
+    messages, each quoting the whole value (34,600 characters)."""
+    root = Path(__file__).resolve().parents[1] / "configs"
+    doc = yaml.safe_load((root / "study_site_trackbed_sweep.yaml").read_text())
+    doc["base"] = str(root / doc["base"])
+    value = doc["axes"][0]["values"][0]
+    value["six_foot"]["stiffness"] = [copy.deepcopy(value["six_foot"]["stiffness"]) for _ in range(45)]
+    sweep = tmp_path / "sweep.yaml"
+    sweep.write_text(yaml.safe_dump(doc, sort_keys=False))
+    res = runner.invoke(app, ["sweep", str(sweep), "-o", str(tmp_path / "s.h5"), "--yes"])
+    assert res.exit_code == 2
+    lines = [line for line in res.output.splitlines() if "six_foot.stiffness" in line]
+    assert len(lines) == 1 and "44 more items" in lines[0] and len(lines[0]) < 400
