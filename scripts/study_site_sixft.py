@@ -45,6 +45,7 @@ from study_site_diagnosis import (  # noqa: E402
     beam_at,
     bed_k,
     bidx,
+    chain,
     end_offsets,
     fmt,
     fmtp,
@@ -53,6 +54,7 @@ from study_site_diagnosis import (  # noqa: E402
     run,
 )
 from study_site_diagnosis import flexible_long as diagnosis_flexible_long  # noqa: E402
+from study_site_diagnosis import set_cess as diagnosis_set_cess  # noqa: E402
 from study_site_thesis import adjacent_vertical, load  # noqa: E402
 
 GAUGE, THROUGH, FULL = 1.5, 2.75, 5.99
@@ -122,20 +124,9 @@ def two_wheelsets(d):
     return d
 
 
-def chain(*fs):
-    def f(d):
-        for g in fs:
-            d = g(d)
-        return d
-    return f
-
-
 def set_cess(k_b27):
     def f(d):
-        t = d["track"]["trackbed"]["cess"]["stiffness"]["table"]
-        for j, k in enumerate(k_b27):
-            t["value"][1 + j] = f"{k:.3f} kN/mm"
-        return f_adj(d)
+        return f_adj(diagnosis_set_cess(d, k_b27))
     return f
 
 
